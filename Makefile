@@ -1,0 +1,38 @@
+# Two commands do all set-up: `make demo` and `make test` (README).
+PYTHON ?= python3.11
+VENV   := .venv
+BIN    := $(VENV)/bin
+WHEEL_DIR := target/wheels
+
+.PHONY: demo test wheel venv bench validate clean
+
+$(BIN)/maturin:
+	$(PYTHON) -m venv $(VENV)
+	$(BIN)/pip install -q --upgrade pip
+	$(BIN)/pip install -q "maturin>=1.5,<2"
+
+# Release-mode wheel, installed into .venv with the given extras.
+wheel: $(BIN)/maturin
+	rm -f $(WHEEL_DIR)/tennis_fe-*.whl
+	$(BIN)/maturin build --release --quiet -o $(WHEEL_DIR)
+	$(BIN)/pip install -q --force-reinstall --no-deps $(WHEEL_DIR)/tennis_fe-*.whl
+	$(BIN)/pip install -q "$$(ls $(WHEEL_DIR)/tennis_fe-*.whl)[$(EXTRAS)]"
+
+demo: EXTRAS = plot
+demo: wheel
+	$(BIN)/tennis demo --out out/demo
+
+test: EXTRAS = test
+test: wheel
+	cargo test --release --workspace --exclude fe-py
+	cd tests && ../$(BIN)/python -m pytest -q -p no:cacheprovider ..
+
+bench:
+	cargo bench -p fe-benches
+
+validate: EXTRAS = test
+validate: wheel
+	$(BIN)/python -m validation.run --out validation/out
+
+clean:
+	rm -rf $(VENV) target out validation/out

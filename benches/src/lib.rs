@@ -1,0 +1,1 @@
+//! Benchmarks of the tennis-fe core live in benches/.

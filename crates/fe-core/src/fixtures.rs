@@ -1,0 +1,114 @@
+//! A reference pressurised ball assembled in Rust, for the core's own tests and
+//! benchmarks. The product builds its balls in `python/tennis` from presets; this
+//! fixture mirrors the default preset's figures (Prince Tour ball, reference
+//! thesis `[ball]`) closely enough to exercise every pass.
+
+use crate::contact::plane::PlaneInput;
+use crate::gas::GasInput;
+use crate::material::{Foam, Material, Ogden, Prony};
+use crate::mesh::sphere::sphere_shell;
+use crate::model::{Model, ModelInput, Part};
+use crate::state::State;
+use crate::Vec3;
+
+/// Choices of the fixture ball.
+#[derive(Debug, Clone)]
+pub struct BallFixture {
+    /// Cells along each cube edge of the cubed sphere.
+    pub cells: usize,
+    /// Hexahedron layers through the core wall and the felt.
+    pub core_layers: usize,
+    pub felt_layers: usize,
+    /// Gauge pressure [Pa] at 1.05 × the unloaded enclosed volume.
+    pub gauge_pressure: f64,
+    /// Factor on the reference Prony moduli.
+    pub prony_scale: f64,
+    pub friction: f64,
+}
+
+impl Default for BallFixture {
+    fn default() -> Self {
+        Self { cells: 6, core_layers: 2, felt_layers: 1, gauge_pressure: 85e3, prony_scale: 0.5, friction: 0.0 }
+    }
+}
+
+pub const CORE_INNER_RADIUS: f64 = 0.05254 / 2.0;
+pub const CORE_OUTER_RADIUS: f64 = 0.05942 / 2.0;
+pub const FELT_THICKNESS: f64 = 0.003;
+pub const CORE_MASS: f64 = 0.0427;
+pub const FELT_MASS: f64 = 0.0167;
+
+pub fn rubber(prony_scale: f64) -> Material {
+    let ogden = Ogden { mu: vec![-0.01487e6, 1.552e6, 2.149e6], alpha: vec![-7.424, -1.664, 3.280], bulk: 113.7e6 };
+    let prony = Prony {
+        g: [1.9750e6, 1.4491e6, 0.20240e6, 0.082093e6].iter().map(|g| g * prony_scale).collect(),
+        beta: vec![25.675, 259.57, 2624.2, 26531.0],
+    };
+    Material::Rubber { ogden, prony }
+}
+
+pub fn felt() -> Material {
+    Material::Foam(Foam { modulus: 1.5e6, densification: 0.75, hysteresis: 0.3, shape: 2.0 })
+}
+
+impl BallFixture {
+    /// The compiled ball model with a rigid plane z = 0 below it.
+    pub fn model(&self) -> Model {
+        let mut radii = Vec::new();
+        for k in 0..=self.core_layers {
+            radii.push(CORE_INNER_RADIUS + (CORE_OUTER_RADIUS - CORE_INNER_RADIUS) * k as f64 / self.core_layers as f64);
+        }
+        for k in 1..=self.felt_layers {
+            radii.push(CORE_OUTER_RADIUS + FELT_THICKNESS * k as f64 / self.felt_layers as f64);
+        }
+        let shell = sphere_shell(self.cells, &radii);
+        let hex_part: Vec<u32> = shell.hex_layer.iter().map(|&l| u32::from(l as usize >= self.core_layers)).collect();
+        let parts = vec![
+            Part { name: "core".into(), density: 1.0, material: rubber(self.prony_scale), hourglass_coef: 0.1, bulk_linear: 0.06, bulk_quadratic: 1.5 },
+            Part { name: "felt".into(), density: 1.0, material: felt(), hourglass_coef: 0.1, bulk_linear: 0.06, bulk_quadratic: 1.5 },
+        ];
+        let mut input = ModelInput {
+            node_x: shell.node_x.clone(),
+            hex_nodes: shell.hex_nodes.clone(),
+            hex_part: hex_part.clone(),
+            parts,
+            gas: Some(GasInput {
+                faces: shell.inner_faces.clone(),
+                pressure_ref: self.gauge_pressure + 101.325e3,
+                volume_ref_ratio: 1.05,
+                gamma: 1.4,
+                pressure_ambient: 101.325e3,
+            }),
+            plane: Some(PlaneInput {
+                nodes: shell.outer_nodes.clone(),
+                origin: Vec3::zeros(),
+                normal: Vec3::z(),
+                friction: self.friction,
+                penalty_scale: 0.1,
+            }),
+        };
+        // densities that give the measured part masses on this mesh
+        let probe = Model::new(input.clone()).expect("fixture ball compiles");
+        let mut volume = [0.0; 2];
+        for (e, r) in probe.hex_ref.iter().enumerate() {
+            volume[hex_part[e] as usize] += r.volume;
+        }
+        input.parts[0].density = CORE_MASS / volume[0];
+        input.parts[1].density = FELT_MASS / volume[1];
+        Model::new(input).expect("fixture ball compiles")
+    }
+}
+
+/// Place a relaxed (inflated) ball `x` just above the plane z = 0 and give it
+/// velocity `v` [m/s] and spin `omega` [rad/s] about its centre.
+pub fn launch(model: &Model, x: Vec<Vec3>, v: Vec3, omega: Vec3) -> State {
+    let zmin = x.iter().map(|p| p.z).fold(f64::INFINITY, f64::min);
+    let shift = Vec3::new(0.0, 0.0, 5e-5 - zmin);
+    let x: Vec<Vec3> = x.into_iter().map(|p| p + shift).collect();
+    let mut s = State::relaxed_at(model, x);
+    let (c, _) = s.centre_of_mass(model);
+    for (p, vel) in s.node_x.iter().zip(s.node_v.iter_mut()) {
+        *vel = v + omega.cross(&(p - c));
+    }
+    s
+}

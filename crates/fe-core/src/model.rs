@@ -1,0 +1,231 @@
+//! The immutable, compiled model: geometry, connectivity, parts and their
+//! materials, masses, the enclosed gas and the contact surfaces.
+
+use crate::contact::plane::PlaneContact;
+use crate::element::hex8::HexReference;
+use crate::error::ModelError;
+use crate::gas::Gas;
+use crate::material::{Material, PRONY_MAX_TERMS};
+use crate::Vec3;
+
+/// A part: a set of elements sharing one material.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Part {
+    pub name: String,
+    /// Mass density [kg/m³].
+    pub density: f64,
+    pub material: Material,
+    /// Hourglass stiffness coefficient [-] (stiffness = coef · G · V₀Σ|Bₐ|²).
+    pub hourglass_coef: f64,
+    /// Linear bulk-viscosity coefficient [-] (LS-DYNA Q2, 0.06 by default).
+    pub bulk_linear: f64,
+    /// Quadratic bulk-viscosity coefficient [-] (LS-DYNA Q1, 1.5 by default).
+    pub bulk_quadratic: f64,
+}
+
+impl Part {
+    /// Shear modulus the hourglass control and wave speed are scaled by [Pa].
+    pub fn shear_modulus(&self) -> f64 {
+        match &self.material {
+            Material::Rubber { ogden, prony } => ogden.shear_modulus() + prony.instantaneous_shear(),
+            Material::Foam(f) => 0.5 * f.modulus,
+        }
+    }
+}
+
+/// A part as given by the builder (same fields; validated on compile).
+pub type PartInput = Part;
+
+/// Plain arrays from which a [`Model`] is compiled.
+#[derive(Debug, Clone, Default)]
+pub struct ModelInput {
+    /// Reference (stress-free) node positions [m], one per node.
+    pub node_x: Vec<Vec3>,
+    /// Node indices of each hexahedron, Flanagan–Belytschko order.
+    pub hex_nodes: Vec<[u32; 8]>,
+    /// Part index of each hexahedron.
+    pub hex_part: Vec<u32>,
+    pub parts: Vec<Part>,
+    pub gas: Option<crate::gas::GasInput>,
+    pub plane: Option<crate::contact::plane::PlaneInput>,
+}
+
+/// The compiled model. Built once, shared read-only by every pass.
+#[derive(Debug, Clone)]
+pub struct Model {
+    /// Reference node positions [m], one per node.
+    pub node_x0: Vec<Vec3>,
+    /// Lumped nodal mass [kg], one per node.
+    pub node_mass: Vec<f64>,
+    /// Node indices of each hexahedron.
+    pub hex_nodes: Vec<[u32; 8]>,
+    /// Part index of each hexahedron.
+    pub hex_part: Vec<u32>,
+    /// Reference geometry of each hexahedron.
+    pub hex_ref: Vec<HexReference>,
+    /// For node n, `node_hex[node_hex_start[n]..node_hex_start[n+1]]` lists
+    /// (hexahedron · 8 + local node) of every element touching it, ascending.
+    pub node_hex_start: Vec<usize>,
+    pub node_hex: Vec<u32>,
+    pub parts: Vec<Part>,
+    pub gas: Option<Gas>,
+    pub plane: Option<PlaneContact>,
+}
+
+fn err<T>(msg: String) -> Result<T, ModelError> {
+    Err(ModelError(msg))
+}
+
+fn check_positive(field: &str, v: f64, unit: &str) -> Result<(), ModelError> {
+    if !(v.is_finite() && v > 0.0) {
+        return err(format!("{field} = {v}: must be a finite number > 0 {unit}"));
+    }
+    Ok(())
+}
+
+fn validate_part(p: &Part) -> Result<(), ModelError> {
+    let n = &p.name;
+    check_positive(&format!("part '{n}' density"), p.density, "kg/m^3")?;
+    if !(p.hourglass_coef >= 0.0 && p.hourglass_coef <= 1.0) {
+        return err(format!("part '{n}' hourglass_coef = {}: allowed 0..1 (dimensionless)", p.hourglass_coef));
+    }
+    for (field, v) in [("bulk_linear", p.bulk_linear), ("bulk_quadratic", p.bulk_quadratic)] {
+        if !(v >= 0.0 && v <= 5.0) {
+            return err(format!("part '{n}' {field} = {v}: allowed 0..5 (dimensionless)"));
+        }
+    }
+    match &p.material {
+        Material::Rubber { ogden, prony } => {
+            if ogden.mu.is_empty() || ogden.mu.len() != ogden.alpha.len() || ogden.mu.len() > 6 {
+                return err(format!("part '{n}' ogden: mu and alpha must have the same length, 1..6 terms"));
+            }
+            if ogden.alpha.iter().any(|a| !a.is_finite() || *a == 0.0) || ogden.mu.iter().any(|m| !m.is_finite()) {
+                return err(format!("part '{n}' ogden: every alpha must be finite and non-zero, every mu [Pa] finite"));
+            }
+            if !(ogden.shear_modulus() > 0.0) {
+                return err(format!(
+                    "part '{n}' ogden: initial shear modulus ½Σμα = {} Pa must be > 0",
+                    ogden.shear_modulus()
+                ));
+            }
+            check_positive(&format!("part '{n}' bulk_modulus"), ogden.bulk, "Pa")?;
+            if prony.g.len() != prony.beta.len() || prony.g.len() > PRONY_MAX_TERMS {
+                return err(format!("part '{n}' prony: g and beta must have the same length, 0..{PRONY_MAX_TERMS} terms"));
+            }
+            for (g, b) in prony.g.iter().zip(&prony.beta) {
+                if !(*g >= 0.0 && g.is_finite()) {
+                    return err(format!("part '{n}' prony_g = {g}: must be >= 0 Pa"));
+                }
+                check_positive(&format!("part '{n}' prony_beta"), *b, "1/s")?;
+            }
+        }
+        Material::Foam(f) => {
+            check_positive(&format!("part '{n}' foam modulus"), f.modulus, "Pa")?;
+            if !(f.densification > 0.0 && f.densification <= 1.0) {
+                return err(format!("part '{n}' foam densification = {}: allowed (0, 1] (strain)", f.densification));
+            }
+            if !(f.hysteresis > 0.0 && f.hysteresis <= 1.0) {
+                return err(format!("part '{n}' foam hysteresis = {}: allowed (0, 1] (stress ratio)", f.hysteresis));
+            }
+            check_positive(&format!("part '{n}' foam shape"), f.shape, "(dimensionless)")?;
+        }
+    }
+    Ok(())
+}
+
+impl Model {
+    /// Compile and validate. Lumped masses are ρV₀/8 per element node.
+    pub fn new(input: ModelInput) -> Result<Self, ModelError> {
+        let n = input.node_x.len();
+        if n == 0 || input.hex_nodes.is_empty() {
+            return err("model has no nodes or no hexahedra".into());
+        }
+        if input.hex_part.len() != input.hex_nodes.len() {
+            return err(format!(
+                "hex_part has {} entries but hex_nodes has {}",
+                input.hex_part.len(),
+                input.hex_nodes.len()
+            ));
+        }
+        if let Some(i) = input.node_x.iter().position(|x| !(x.x.is_finite() && x.y.is_finite() && x.z.is_finite())) {
+            return err(format!("node_x[{i}] is not finite"));
+        }
+        for p in &input.parts {
+            validate_part(p)?;
+        }
+        let mut hex_ref = Vec::with_capacity(input.hex_nodes.len());
+        let mut node_mass = vec![0.0; n];
+        for (e, (nodes, &part)) in input.hex_nodes.iter().zip(&input.hex_part).enumerate() {
+            if let Some(&bad) = nodes.iter().find(|&&i| i as usize >= n) {
+                return err(format!("hex_nodes[{e}] names node {bad}, but there are {n} nodes"));
+            }
+            let Some(p) = input.parts.get(part as usize) else {
+                return err(format!("hex_part[{e}] = {part}, but there are {} parts", input.parts.len()));
+            };
+            let x: [Vec3; 8] = std::array::from_fn(|a| input.node_x[nodes[a] as usize]);
+            let Some(r) = HexReference::new(&x) else {
+                return err(format!(
+                    "hexahedron {e} (part '{}') has a non-positive Jacobian in its reference shape: check node order",
+                    p.name
+                ));
+            };
+            for &i in nodes {
+                node_mass[i as usize] += p.density * r.volume / 8.0;
+            }
+            hex_ref.push(r);
+        }
+        if let Some(i) = node_mass.iter().position(|m| *m <= 0.0) {
+            return err(format!("node {i} belongs to no element (zero mass)"));
+        }
+        let mut count = vec![0usize; n + 1];
+        for nodes in &input.hex_nodes {
+            for &i in nodes {
+                count[i as usize + 1] += 1;
+            }
+        }
+        for i in 0..n {
+            count[i + 1] += count[i];
+        }
+        let mut fill = count.clone();
+        let mut node_hex = vec![0u32; count[n]];
+        for (e, nodes) in input.hex_nodes.iter().enumerate() {
+            for (a, &i) in nodes.iter().enumerate() {
+                node_hex[fill[i as usize]] = (e * 8 + a) as u32;
+                fill[i as usize] += 1;
+            }
+        }
+        let gas = match input.gas {
+            Some(g) => Some(Gas::new(g, &input.node_x)?),
+            None => None,
+        };
+        let plane = match input.plane {
+            Some(p) => Some(PlaneContact::new(p, n)?),
+            None => None,
+        };
+        Ok(Self {
+            node_x0: input.node_x,
+            node_mass,
+            hex_nodes: input.hex_nodes,
+            hex_part: input.hex_part,
+            hex_ref,
+            node_hex_start: count,
+            node_hex,
+            parts: input.parts,
+            gas,
+            plane,
+        })
+    }
+
+    pub fn node_count(&self) -> usize {
+        self.node_x0.len()
+    }
+
+    pub fn hex_count(&self) -> usize {
+        self.hex_nodes.len()
+    }
+
+    /// Total mass [kg].
+    pub fn mass(&self) -> f64 {
+        self.node_mass.iter().sum()
+    }
+}

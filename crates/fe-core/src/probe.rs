@@ -1,0 +1,73 @@
+//! What a run records at each output interval: the histories a Result is made of.
+
+use crate::state::Energy;
+use crate::Vec3;
+
+/// Histories, one entry per output time.
+#[derive(Debug, Clone, Default)]
+pub struct History {
+    /// Output times [s].
+    pub time: Vec<f64>,
+    /// Normal contact force on the surface [N].
+    pub normal_force: Vec<f64>,
+    /// Friction force the surface exerts on the ball [N], per output time.
+    pub tangential_force: Vec<Vec3>,
+    /// Centre-of-mass position [m].
+    pub com_x: Vec<Vec3>,
+    /// Centre-of-mass velocity [m/s].
+    pub com_v: Vec<Vec3>,
+    /// Rigid-body angular velocity [rad/s].
+    pub omega: Vec<Vec3>,
+    /// Extent of the model along the contact normal [m].
+    pub extent_normal: Vec<f64>,
+    /// Nodes in contact [-].
+    pub contact_nodes: Vec<usize>,
+    /// Gas gauge pressure [Pa] and enclosed volume [m³] (0 without gas).
+    pub gas_pressure: Vec<f64>,
+    pub gas_volume: Vec<f64>,
+    /// Energy accounts [J].
+    pub energy: Vec<Energy>,
+    /// Time step in use [s].
+    pub dt: Vec<f64>,
+}
+
+/// What one output time records.
+pub struct Sample {
+    pub time: f64,
+    pub normal_force: f64,
+    pub tangential_force: Vec3,
+    pub com_x: Vec3,
+    pub com_v: Vec3,
+    pub omega: Vec3,
+    pub extent_normal: f64,
+    pub contact_nodes: usize,
+    pub gas_pressure: f64,
+    pub gas_volume: f64,
+    pub energy: Energy,
+    pub dt: f64,
+}
+
+impl History {
+    pub fn push(&mut self, s: Sample) {
+        self.time.push(s.time);
+        self.normal_force.push(s.normal_force);
+        self.tangential_force.push(s.tangential_force);
+        self.com_x.push(s.com_x);
+        self.com_v.push(s.com_v);
+        self.omega.push(s.omega);
+        self.extent_normal.push(s.extent_normal);
+        self.contact_nodes.push(s.contact_nodes);
+        self.gas_pressure.push(s.gas_pressure);
+        self.gas_volume.push(s.gas_volume);
+        self.energy.push(s.energy);
+        self.dt.push(s.dt);
+    }
+
+    pub fn len(&self) -> usize {
+        self.time.len()
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.time.is_empty()
+    }
+}

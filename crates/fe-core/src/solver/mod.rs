@@ -1,0 +1,244 @@
+//! Explicit central-difference time integration with lumped mass.
+//!
+//! vⁿ⁺½ = vⁿ⁻½ + aⁿ (Δtⁿ⁻½ + Δtⁿ⁺½)/2,  xⁿ⁺¹ = xⁿ + vⁿ⁺½ Δtⁿ⁺½ (Belytschko, Liu & Moran,
+//! "Nonlinear Finite Elements", §6.2). The step is recomputed every increment from
+//! the current element shapes and wave speeds (× `dt_scale`), because a step fixed
+//! from the undeformed mesh blows up when the ball wall buckles under the contact.
+
+pub mod forces;
+pub mod relax;
+pub mod watchdog;
+
+pub use relax::{relax, RelaxOptions, RelaxReport};
+
+use crate::contact::plane::PlaneState;
+use crate::element::solid::{SolidBuffers, SolidOptions};
+use crate::error::{DivergenceKind, SimulationError};
+use crate::model::Model;
+use crate::probe::{History, Sample};
+use crate::state::State;
+use crate::Vec3;
+use forces::{evaluate, Forces, PassTotals};
+
+/// Options of an impact run.
+#[derive(Debug, Clone, Copy)]
+pub struct RunOptions {
+    /// Longest simulated time [s].
+    pub end_time: f64,
+    /// Interval between recorded samples [s].
+    pub output_interval: f64,
+    /// Fraction of the stable element step used [-] (0.9 by default).
+    pub dt_scale: f64,
+    /// Advance viscoelastic history (false: elastic rubber, for tests).
+    pub viscoelastic: bool,
+    /// Stop when the total energy exceeds the initial energy by this fraction [-].
+    pub energy_growth_limit: f64,
+    /// Stop once contact has been made and then lost for this long [s] (≤ 0: never).
+    pub separation_time: f64,
+    /// Stop when the step falls below this fraction of the first step [-].
+    pub dt_collapse_ratio: f64,
+}
+
+impl Default for RunOptions {
+    fn default() -> Self {
+        Self {
+            end_time: 0.02,
+            output_interval: 1e-5,
+            dt_scale: 0.9,
+            viscoelastic: true,
+            energy_growth_limit: 0.05,
+            separation_time: 2e-4,
+            dt_collapse_ratio: 1e-3,
+        }
+    }
+}
+
+/// What a run returns besides the final state.
+#[derive(Debug, Clone)]
+pub struct RunOutput {
+    pub history: History,
+    /// Node positions [m] at the largest deformation along the contact normal.
+    pub snapshot_max_deformation: Vec<Vec3>,
+    /// Time [s] of that snapshot.
+    pub snapshot_time: f64,
+    /// Steps taken.
+    pub steps: usize,
+    /// Largest |E_total − E₀| / E₀ over the run [-].
+    pub energy_error: f64,
+    /// Largest hourglass / internal energy ratio over the run, taken where the
+    /// internal energy is above 1 % of its peak [-].
+    pub hourglass_ratio: f64,
+    /// Seconds spent in each pass: solid, gas + contact, integration.
+    pub pass_seconds: [f64; 3],
+}
+
+fn extent_along(x: &[Vec3], n: Vec3) -> f64 {
+    let (lo, hi) = x.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), p| {
+        let d = p.dot(&n);
+        (lo.min(d), hi.max(d))
+    });
+    hi - lo
+}
+
+/// Potentials at the start of the run: energies are reported relative to them,
+/// so a prestressed (inflated) ball starts with zero internal and gas energy.
+struct Accounts {
+    work_solid: f64,
+    gas_start: f64,
+    hourglass_start: f64,
+    strain_start: f64,
+}
+
+fn update_energy(model: &Model, state: &mut State, t: &PassTotals, acc: &Accounts, dt: f64) {
+    let e = &mut state.energy;
+    e.kinetic = 0.5 * state.node_v.iter().zip(&model.node_mass).map(|(v, m)| m * v.norm_squared()).sum::<f64>();
+    e.hourglass = t.hourglass_energy - acc.hourglass_start;
+    e.internal = -acc.work_solid - e.hourglass;
+    e.strain = t.strain_energy - acc.strain_start;
+    e.viscous += t.viscous_power * dt;
+    e.gas = model.gas.as_ref().map_or(0.0, |g| g.potential(t.gas_volume) - acc.gas_start);
+    e.contact = t.plane.penalty_energy;
+    e.friction = state.plane.as_ref().map_or(0.0, |p| p.dissipated) + t.plane.stick_energy;
+}
+
+/// Advance `state` through an impact. The state must already be prestressed
+/// (inflated) and given its initial velocities.
+pub fn run(model: &Model, state: &mut State, opts: &RunOptions) -> Result<RunOutput, SimulationError> {
+    let n = model.node_count();
+    let mut buffers = SolidBuffers::new(model);
+    let mut forces = Forces::new(n);
+    let mut prev = Forces::new(n);
+    let mut dx = vec![Vec3::zeros(); n];
+    let normal = model.plane.as_ref().map_or(Vec3::z(), |p| p.normal);
+    let mut clock = [0.0f64; 3];
+
+    let solid0 = SolidOptions { dt: 0.0, viscoelastic: opts.viscoelastic };
+    let mut totals = evaluate(model, state, &mut buffers, &mut forces, &dx, solid0)
+        .map_err(|b| watchdog::element_error(model, state, DivergenceKind::InvertedElement, b.element, format!("J = {:.3e} at the start", b.volume_ratio)))?;
+    let dt_first = opts.dt_scale * totals.dt_element;
+    if let Some(plane) = &model.plane {
+        state.plane = Some(PlaneState::new(plane, &model.node_mass, dt_first));
+        totals = evaluate(model, state, &mut buffers, &mut forces, &dx, solid0).expect("same state as above");
+    }
+    let acc = Accounts {
+        work_solid: 0.0,
+        gas_start: model.gas.as_ref().map_or(0.0, |g| g.potential(totals.gas_volume)),
+        hourglass_start: totals.hourglass_energy,
+        strain_start: totals.strain_energy,
+    };
+    let mut acc = acc;
+    update_energy(model, state, &totals, &acc, 0.0);
+    let energy0 = state.energy.total().abs().max(1e-12);
+    let total0 = state.energy.total();
+
+    let extent0 = extent_along(&state.node_x, normal);
+    let mut history = History::default();
+    let mut snapshot = state.node_x.clone();
+    let mut snapshot_time = state.time;
+    let mut deformation_max = f64::NEG_INFINITY;
+    let mut energy_error: f64 = 0.0;
+    let mut internal_peak: f64 = 0.0;
+    let mut hourglass_ratio: f64 = 0.0;
+    let mut next_output = state.time;
+    let mut contact_made = false;
+    let mut last_contact_time = f64::NAN;
+    let mut dt_prev = 0.0;
+
+    loop {
+        let dt = opts.dt_scale * totals.dt_element;
+        if !(dt >= opts.dt_collapse_ratio * dt_first) {
+            return Err(watchdog::element_error(
+                model,
+                state,
+                DivergenceKind::TimeStepCollapse,
+                totals.dt_element_index,
+                format!("stable step {dt:.3e} s fell below {:.0e} of the first step {dt_first:.3e} s", opts.dt_collapse_ratio),
+            ));
+        }
+        // record at output times (the sample describes the state at `state.time`)
+        if state.time >= next_output {
+            let (cx, cv) = state.centre_of_mass(model);
+            let extent = extent_along(&state.node_x, normal);
+            if extent0 - extent > deformation_max {
+                deformation_max = extent0 - extent;
+                snapshot.copy_from_slice(&state.node_x);
+                snapshot_time = state.time;
+            }
+            let err = (state.energy.total() - total0) / energy0;
+            energy_error = energy_error.max(err.abs());
+            if err > opts.energy_growth_limit {
+                return Err(SimulationError {
+                    kind: DivergenceKind::EnergyGrowth,
+                    time: state.time,
+                    step: state.step,
+                    part: None,
+                    element: None,
+                    node: None,
+                    detail: format!("total energy {:.4e} J exceeds the initial {:.4e} J by {:.1} %", state.energy.total(), total0, err * 100.0),
+                });
+            }
+            internal_peak = internal_peak.max(state.energy.internal);
+            if state.energy.internal > 0.01 * internal_peak && internal_peak > 0.0 {
+                hourglass_ratio = hourglass_ratio.max(state.energy.hourglass / state.energy.internal);
+            }
+            history.push(Sample {
+                time: state.time,
+                normal_force: totals.plane.normal_force,
+                tangential_force: totals.plane.tangential_force,
+                com_x: cx,
+                com_v: cv,
+                omega: state.angular_velocity(model),
+                extent_normal: extent,
+                contact_nodes: totals.plane.nodes_in_contact,
+                gas_pressure: totals.gas_pressure,
+                gas_volume: totals.gas_volume,
+                energy: state.energy,
+                dt,
+            });
+            next_output += opts.output_interval;
+        }
+        if totals.plane.nodes_in_contact > 0 {
+            contact_made = true;
+            last_contact_time = state.time;
+        }
+        let separated = contact_made && opts.separation_time > 0.0 && state.time - last_contact_time >= opts.separation_time;
+        if state.time >= opts.end_time || separated {
+            break;
+        }
+
+        // integrate
+        let t0 = std::time::Instant::now();
+        let h = if state.step == 0 { 0.5 * dt } else { 0.5 * (dt_prev + dt) };
+        for i in 0..n {
+            let a = forces.total(i) / model.node_mass[i];
+            state.node_v[i] += a * h;
+            dx[i] = state.node_v[i] * dt;
+            state.node_x[i] += dx[i];
+        }
+        state.time += dt;
+        state.step += 1;
+        dt_prev = dt;
+        std::mem::swap(&mut prev, &mut forces);
+        clock[2] += t0.elapsed().as_secs_f64();
+
+        let t1 = std::time::Instant::now();
+        totals = evaluate(model, state, &mut buffers, &mut forces, &dx, SolidOptions { dt, viscoelastic: opts.viscoelastic })
+            .map_err(|b| watchdog::element_error(model, state, DivergenceKind::InvertedElement, b.element, format!("volume ratio J = {:.3e}", b.volume_ratio)))?;
+        clock[0] += t1.elapsed().as_secs_f64();
+
+        let t2 = std::time::Instant::now();
+        acc.work_solid += (0..n).map(|i| 0.5 * (prev.solid[i] + forces.solid[i]).dot(&dx[i])).sum::<f64>();
+        update_energy(model, state, &totals, &acc, dt);
+        watchdog::check_finite(model, state, |i| forces.total(i))?;
+        clock[1] += t2.elapsed().as_secs_f64();
+    }
+    Ok(RunOutput {
+        history,
+        snapshot_max_deformation: snapshot,
+        snapshot_time,
+        steps: state.step,
+        energy_error,
+        hourglass_ratio,
+        pass_seconds: clock,
+    })
+}

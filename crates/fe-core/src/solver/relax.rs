@@ -1,0 +1,90 @@
+//! Static equilibrium by dynamic relaxation with kinetic damping (Cundall 1976;
+//! Underwood 1983): integrate undamped, and whenever the kinetic energy passes a
+//! peak, zero every velocity. It needs no damping coefficient and converges to
+//! the static shape (e.g. the inflated ball) in a few oscillation periods.
+//! Viscoelastic history is not advanced: the result is the fully relaxed shape of
+//! a ball that has been pressurised for a long time.
+
+use crate::element::solid::{SolidBuffers, SolidOptions};
+use crate::error::DivergenceKind;
+use crate::model::Model;
+use crate::state::State;
+use crate::{SimulationError, Vec3};
+
+use super::forces::{evaluate, Forces};
+use super::watchdog;
+
+#[derive(Debug, Clone, Copy)]
+pub struct RelaxOptions {
+    /// Converged when |residual force| / |applied load| falls below this [-].
+    pub tolerance: f64,
+    /// Most steps.
+    pub max_steps: usize,
+    /// Fraction of the stable step used [-]. Kinetic damping needs a margin below
+    /// the stability limit: near it the stiffest modes flip sign every step, the
+    /// kinetic-energy peaks are mis-detected and the iteration stalls (seen at 0.9).
+    pub dt_scale: f64,
+}
+
+impl Default for RelaxOptions {
+    fn default() -> Self {
+        Self { tolerance: 1e-5, max_steps: 200_000, dt_scale: 0.5 }
+    }
+}
+
+#[derive(Debug, Clone, Copy)]
+pub struct RelaxReport {
+    pub steps: usize,
+    /// Final residual ratio [-].
+    pub residual: f64,
+    pub converged: bool,
+    /// Gas gauge pressure [Pa] and volume [m³] at the end (0 without gas).
+    pub gas_pressure: f64,
+    pub gas_volume: f64,
+}
+
+/// Relax `state` to equilibrium in place.
+pub fn relax(model: &Model, state: &mut State, opts: &RelaxOptions) -> Result<RelaxReport, SimulationError> {
+    let n = model.node_count();
+    let mut buffers = SolidBuffers::new(model);
+    let mut forces = Forces::new(n);
+    let dx = vec![Vec3::zeros(); n];
+    let elastic = SolidOptions { dt: 0.0, viscoelastic: false };
+    let inverted = |state: &State, b: crate::element::solid::Inverted| {
+        watchdog::element_error(model, state, DivergenceKind::InvertedElement, b.element, format!("J = {:.3e} during relaxation", b.volume_ratio))
+    };
+    let mut totals = evaluate(model, state, &mut buffers, &mut forces, &dx, elastic).map_err(|b| inverted(state, b))?;
+    state.node_v.iter_mut().for_each(|v| *v = Vec3::zeros());
+    let mut ke_prev = 0.0;
+    let mut residual = f64::INFINITY;
+    for step in 0..opts.max_steps {
+        let (mut r2, mut l2) = (0.0, 0.0);
+        for i in 0..n {
+            r2 += forces.total(i).norm_squared();
+            l2 += forces.gas[i].norm_squared().max(forces.solid[i].norm_squared());
+        }
+        residual = if l2 > 0.0 { (r2 / l2).sqrt() } else { 0.0 };
+        if residual < opts.tolerance {
+            return Ok(RelaxReport { steps: step, residual, converged: true, gas_pressure: totals.gas_pressure, gas_volume: totals.gas_volume });
+        }
+        let dt = opts.dt_scale * totals.dt_element;
+        let mut ke = 0.0;
+        for i in 0..n {
+            state.node_v[i] += forces.total(i) / model.node_mass[i] * dt;
+            ke += model.node_mass[i] * state.node_v[i].norm_squared();
+        }
+        if ke < ke_prev {
+            state.node_v.iter_mut().for_each(|v| *v = Vec3::zeros());
+            ke = 0.0;
+        }
+        ke_prev = ke;
+        for i in 0..n {
+            state.node_x[i] += state.node_v[i] * dt;
+        }
+        state.step += 1;
+        totals = evaluate(model, state, &mut buffers, &mut forces, &dx, elastic).map_err(|b| inverted(state, b))?;
+        watchdog::check_finite(model, state, |i| forces.total(i))?;
+    }
+    state.node_v.iter_mut().for_each(|v| *v = Vec3::zeros());
+    Ok(RelaxReport { steps: opts.max_steps, residual, converged: false, gas_pressure: totals.gas_pressure, gas_volume: totals.gas_volume })
+}

@@ -1,0 +1,307 @@
+//! Python bindings of the tennis-fe core: numpy arrays in, a whole run in Rust
+//! with the GIL released, numpy arrays out. No physics lives here.
+
+use numpy::ndarray::{Array1, Array2};
+use numpy::{IntoPyArray, PyReadonlyArray1, PyReadonlyArray2};
+use pyo3::create_exception;
+use pyo3::exceptions::{PyRuntimeError, PyValueError};
+use pyo3::prelude::*;
+use pyo3::types::{PyDict, PyList};
+
+use fe_core::contact::plane::PlaneInput;
+use fe_core::gas::GasInput;
+use fe_core::material::{Foam, Material, Ogden, Prony};
+use fe_core::mesh::sphere::sphere_shell;
+use fe_core::model::{Model as CoreModel, ModelInput, Part};
+use fe_core::solver::{relax, run, RelaxOptions, RunOptions};
+use fe_core::{State, Vec3};
+
+create_exception!(_core, SimulationError, PyRuntimeError, "A diverging simulation, with its diagnosis (time, part, element).");
+
+fn vec3s(a: &PyReadonlyArray2<f64>, field: &str) -> PyResult<Vec<Vec3>> {
+    let a = a.as_array();
+    if a.ncols() != 3 {
+        return Err(PyValueError::new_err(format!("{field} must have shape (n, 3), got {:?}", a.shape())));
+    }
+    Ok(a.rows().into_iter().map(|r| Vec3::new(r[0], r[1], r[2])).collect())
+}
+
+fn to_array2(v: &[Vec3]) -> Array2<f64> {
+    Array2::from_shape_fn((v.len(), 3), |(i, k)| v[i][k])
+}
+
+fn get<'py, T: FromPyObjectOwned<'py>>(d: &Bound<'py, PyDict>, key: &str) -> PyResult<T> {
+    d.get_item(key)?
+        .ok_or_else(|| PyValueError::new_err(format!("missing key '{key}'")))?
+        .extract::<T>()
+        .map_err(|e| PyValueError::new_err(format!("key '{key}': {}", Into::<PyErr>::into(e))))
+}
+
+fn get_or<'py, T: FromPyObjectOwned<'py>>(d: &Bound<'py, PyDict>, key: &str, default: T) -> PyResult<T> {
+    match d.get_item(key)? {
+        Some(v) if !v.is_none() => v.extract::<T>().map_err(|e| PyValueError::new_err(format!("key '{key}': {}", Into::<PyErr>::into(e)))),
+        _ => Ok(default),
+    }
+}
+
+fn part_from(d: &Bound<'_, PyDict>) -> PyResult<Part> {
+    let kind: String = get(d, "material")?;
+    let material = match kind.as_str() {
+        "rubber" => Material::Rubber {
+            ogden: Ogden { mu: get(d, "ogden_mu")?, alpha: get(d, "ogden_alpha")?, bulk: get(d, "bulk_modulus")? },
+            prony: Prony { g: get_or(d, "prony_g", vec![])?, beta: get_or(d, "prony_beta", vec![])? },
+        },
+        "foam" => Material::Foam(Foam {
+            modulus: get(d, "foam_modulus")?,
+            densification: get(d, "foam_densification")?,
+            hysteresis: get(d, "foam_hysteresis")?,
+            shape: get(d, "foam_shape")?,
+        }),
+        other => return Err(PyValueError::new_err(format!("material '{other}': allowed 'rubber' or 'foam'"))),
+    };
+    Ok(Part {
+        name: get(d, "name")?,
+        density: get(d, "density")?,
+        material,
+        hourglass_coef: get_or(d, "hourglass_coef", 0.1)?,
+        bulk_linear: get_or(d, "bulk_linear", 0.06)?,
+        bulk_quadratic: get_or(d, "bulk_quadratic", 1.5)?,
+    })
+}
+
+fn quads(a: &PyReadonlyArray2<u32>, field: &str) -> PyResult<Vec<[u32; 4]>> {
+    let a = a.as_array();
+    if a.ncols() != 4 {
+        return Err(PyValueError::new_err(format!("{field} must have shape (n, 4)")));
+    }
+    Ok(a.rows().into_iter().map(|r| [r[0], r[1], r[2], r[3]]).collect())
+}
+
+/// The compiled model (immutable).
+#[pyclass(frozen, module = "tennis._core")]
+struct Model {
+    inner: CoreModel,
+}
+
+fn thread_pool(threads: usize) -> PyResult<rayon::ThreadPool> {
+    let mut b = rayon::ThreadPoolBuilder::new();
+    if threads > 0 {
+        b = b.num_threads(threads);
+    }
+    b.build().map_err(|e| PyRuntimeError::new_err(format!("thread pool: {e}")))
+}
+
+fn simulation_error(e: fe_core::SimulationError) -> PyErr {
+    SimulationError::new_err((e.to_string(), e.time, e.step, e.part.clone(), e.element, e.node))
+}
+
+#[pymethods]
+impl Model {
+    /// Compile a model.
+    ///
+    /// node_x: reference positions [m], shape (n, 3); hex_nodes: (e, 8) uint32;
+    /// hex_part: (e,) uint32; parts: list of dicts; gas, plane: dicts or None.
+    #[new]
+    #[pyo3(signature = (*, node_x, hex_nodes, hex_part, parts, gas=None, plane=None))]
+    fn new(
+        node_x: PyReadonlyArray2<f64>,
+        hex_nodes: PyReadonlyArray2<u32>,
+        hex_part: PyReadonlyArray1<u32>,
+        parts: &Bound<'_, PyList>,
+        gas: Option<&Bound<'_, PyDict>>,
+        plane: Option<&Bound<'_, PyDict>>,
+    ) -> PyResult<Self> {
+        let hn = hex_nodes.as_array();
+        if hn.ncols() != 8 {
+            return Err(PyValueError::new_err("hex_nodes must have shape (e, 8)"));
+        }
+        let mut part_list = Vec::new();
+        for p in parts.iter() {
+            part_list.push(part_from(p.cast::<PyDict>()?)?);
+        }
+        let gas = match gas {
+            Some(g) => {
+                let faces: PyReadonlyArray2<u32> = get(g, "faces")?;
+                Some(GasInput {
+                    faces: quads(&faces, "gas faces")?,
+                    pressure_ref: get(g, "pressure_ref")?,
+                    volume_ref_ratio: get(g, "volume_ref_ratio")?,
+                    gamma: get(g, "gamma")?,
+                    pressure_ambient: get(g, "pressure_ambient")?,
+                })
+            }
+            None => None,
+        };
+        let plane = match plane {
+            Some(p) => {
+                let nodes: PyReadonlyArray1<u32> = get(p, "nodes")?;
+                let o: [f64; 3] = get_or(p, "origin", [0.0, 0.0, 0.0])?;
+                let n: [f64; 3] = get_or(p, "normal", [0.0, 0.0, 1.0])?;
+                Some(PlaneInput {
+                    nodes: nodes.as_array().to_vec(),
+                    origin: Vec3::from(o),
+                    normal: Vec3::from(n),
+                    friction: get(p, "friction")?,
+                    penalty_scale: get_or(p, "penalty_scale", 0.1)?,
+                })
+            }
+            None => None,
+        };
+        let input = ModelInput {
+            node_x: vec3s(&node_x, "node_x")?,
+            hex_nodes: hn.rows().into_iter().map(|r| std::array::from_fn(|a| r[a])).collect(),
+            hex_part: hex_part.as_array().to_vec(),
+            parts: part_list,
+            gas,
+            plane,
+        };
+        CoreModel::new(input).map(|inner| Self { inner }).map_err(|e| PyValueError::new_err(e.0))
+    }
+
+    /// Lumped nodal masses [kg], shape (n,).
+    #[getter]
+    fn node_mass<'py>(&self, py: Python<'py>) -> Bound<'py, numpy::PyArray1<f64>> {
+        Array1::from(self.inner.node_mass.clone()).into_pyarray(py)
+    }
+
+    /// Reference element volumes [m³], shape (e,).
+    #[getter]
+    fn hex_volume<'py>(&self, py: Python<'py>) -> Bound<'py, numpy::PyArray1<f64>> {
+        Array1::from_iter(self.inner.hex_ref.iter().map(|r| r.volume)).into_pyarray(py)
+    }
+
+    /// Enclosed gas volume of the stress-free mesh [m³] (0 without gas).
+    #[getter]
+    fn gas_volume_unloaded(&self) -> f64 {
+        self.inner.gas.as_ref().map_or(0.0, |g| g.volume_unloaded)
+    }
+
+    /// Relax to static equilibrium from the reference shape (ball inflation).
+    /// Returns (node_x [m] (n, 3), report dict).
+    #[pyo3(signature = (*, tolerance=1e-5, max_steps=200_000, threads=0))]
+    fn relax<'py>(&self, py: Python<'py>, tolerance: f64, max_steps: usize, threads: usize) -> PyResult<(Bound<'py, numpy::PyArray2<f64>>, Bound<'py, PyDict>)> {
+        let pool = thread_pool(threads)?;
+        let model = &self.inner;
+        let (state, report) = py
+            .detach(|| {
+                pool.install(|| {
+                    let mut s = State::new(model);
+                    relax(model, &mut s, &RelaxOptions { tolerance, max_steps, ..Default::default() }).map(|r| (s, r))
+                })
+            })
+            .map_err(simulation_error)?;
+        let d = PyDict::new(py);
+        d.set_item("steps", report.steps)?;
+        d.set_item("residual", report.residual)?;
+        d.set_item("converged", report.converged)?;
+        d.set_item("gas_pressure", report.gas_pressure)?;
+        d.set_item("gas_volume", report.gas_volume)?;
+        Ok((to_array2(&state.node_x).into_pyarray(py), d))
+    }
+
+    /// Run an impact from relaxed positions `node_x` [m] (n, 3) with velocities
+    /// `node_v` [m/s] (n, 3). Returns a dict of histories and run figures.
+    #[pyo3(signature = (node_x, node_v, *, end_time=0.02, output_interval=1e-5, dt_scale=0.9, viscoelastic=true,
+                        energy_growth_limit=0.05, separation_time=2e-4, threads=0))]
+    #[allow(clippy::too_many_arguments)]
+    fn run<'py>(
+        &self,
+        py: Python<'py>,
+        node_x: PyReadonlyArray2<f64>,
+        node_v: PyReadonlyArray2<f64>,
+        end_time: f64,
+        output_interval: f64,
+        dt_scale: f64,
+        viscoelastic: bool,
+        energy_growth_limit: f64,
+        separation_time: f64,
+        threads: usize,
+    ) -> PyResult<Bound<'py, PyDict>> {
+        let model = &self.inner;
+        let x = vec3s(&node_x, "node_x")?;
+        let v = vec3s(&node_v, "node_v")?;
+        if x.len() != model.node_count() || v.len() != model.node_count() {
+            return Err(PyValueError::new_err(format!("node_x and node_v need {} rows", model.node_count())));
+        }
+        if !(dt_scale > 0.0 && dt_scale <= 1.0) {
+            return Err(PyValueError::new_err(format!("dt_scale = {dt_scale}: allowed (0, 1] (fraction of the stable step)")));
+        }
+        let opts = RunOptions { end_time, output_interval, dt_scale, viscoelastic, energy_growth_limit, separation_time, ..Default::default() };
+        let pool = thread_pool(threads)?;
+        let started = std::time::Instant::now();
+        let (state, out) = py
+            .detach(|| {
+                pool.install(|| {
+                    let mut s = State::relaxed_at(model, x);
+                    s.node_v = v;
+                    run(model, &mut s, &opts).map(|o| (s, o))
+                })
+            })
+            .map_err(simulation_error)?;
+        let wall = started.elapsed().as_secs_f64();
+        let h = &out.history;
+        let d = PyDict::new(py);
+        let col = |f: &dyn Fn(usize) -> f64| Array1::from_iter((0..h.len()).map(f));
+        d.set_item("time", col(&|i| h.time[i]).into_pyarray(py))?;
+        d.set_item("normal_force", col(&|i| h.normal_force[i]).into_pyarray(py))?;
+        d.set_item("tangential_force", to_array2(&h.tangential_force).into_pyarray(py))?;
+        d.set_item("com_x", to_array2(&h.com_x).into_pyarray(py))?;
+        d.set_item("com_v", to_array2(&h.com_v).into_pyarray(py))?;
+        d.set_item("omega", to_array2(&h.omega).into_pyarray(py))?;
+        d.set_item("extent_normal", col(&|i| h.extent_normal[i]).into_pyarray(py))?;
+        d.set_item("contact_nodes", col(&|i| h.contact_nodes[i] as f64).into_pyarray(py))?;
+        d.set_item("gas_pressure", col(&|i| h.gas_pressure[i]).into_pyarray(py))?;
+        d.set_item("gas_volume", col(&|i| h.gas_volume[i]).into_pyarray(py))?;
+        d.set_item("dt", col(&|i| h.dt[i]).into_pyarray(py))?;
+        let energy = PyDict::new(py);
+        let e = &h.energy;
+        energy.set_item("kinetic", col(&|i| e[i].kinetic).into_pyarray(py))?;
+        energy.set_item("internal", col(&|i| e[i].internal).into_pyarray(py))?;
+        energy.set_item("strain", col(&|i| e[i].strain).into_pyarray(py))?;
+        energy.set_item("viscous", col(&|i| e[i].viscous).into_pyarray(py))?;
+        energy.set_item("material_dissipation", col(&|i| e[i].dissipated_material()).into_pyarray(py))?;
+        energy.set_item("hourglass", col(&|i| e[i].hourglass).into_pyarray(py))?;
+        energy.set_item("gas", col(&|i| e[i].gas).into_pyarray(py))?;
+        energy.set_item("contact", col(&|i| e[i].contact).into_pyarray(py))?;
+        energy.set_item("friction", col(&|i| e[i].friction).into_pyarray(py))?;
+        energy.set_item("external", col(&|i| e[i].external).into_pyarray(py))?;
+        energy.set_item("total", col(&|i| e[i].total()).into_pyarray(py))?;
+        d.set_item("energy", energy)?;
+        d.set_item("snapshot_x", to_array2(&out.snapshot_max_deformation).into_pyarray(py))?;
+        d.set_item("snapshot_time", out.snapshot_time)?;
+        d.set_item("final_x", to_array2(&state.node_x).into_pyarray(py))?;
+        d.set_item("final_v", to_array2(&state.node_v).into_pyarray(py))?;
+        d.set_item("steps", out.steps)?;
+        d.set_item("energy_error", out.energy_error)?;
+        d.set_item("hourglass_ratio", out.hourglass_ratio)?;
+        d.set_item("wall_time", wall)?;
+        d.set_item("pass_seconds", out.pass_seconds.to_vec())?;
+        d.set_item("threads", pool.current_num_threads())?;
+        Ok(d)
+    }
+}
+
+/// Cubed-sphere shell: `cells` per cube edge, nodes on the spheres `radii` [m].
+/// Returns dict(node_x (n,3) [m], hex_nodes (e,8), hex_layer (e,), inner_faces (f,4), outer_nodes (s,)).
+#[pyfunction]
+fn sphere_shell_mesh<'py>(py: Python<'py>, cells: usize, radii: Vec<f64>) -> PyResult<Bound<'py, PyDict>> {
+    if cells < 1 || radii.len() < 2 || radii.windows(2).any(|w| !(w[1] > w[0])) || !(radii[0] > 0.0) {
+        return Err(PyValueError::new_err("sphere_shell_mesh needs cells >= 1 and at least two ascending radii > 0 [m]"));
+    }
+    let m = sphere_shell(cells, &radii);
+    let d = PyDict::new(py);
+    d.set_item("node_x", to_array2(&m.node_x).into_pyarray(py))?;
+    d.set_item("hex_nodes", Array2::from_shape_fn((m.hex_nodes.len(), 8), |(e, a)| m.hex_nodes[e][a]).into_pyarray(py))?;
+    d.set_item("hex_layer", Array1::from(m.hex_layer).into_pyarray(py))?;
+    d.set_item("inner_faces", Array2::from_shape_fn((m.inner_faces.len(), 4), |(e, a)| m.inner_faces[e][a]).into_pyarray(py))?;
+    d.set_item("outer_nodes", Array1::from(m.outer_nodes).into_pyarray(py))?;
+    Ok(d)
+}
+
+#[pymodule]
+fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_class::<Model>()?;
+    m.add_function(wrap_pyfunction!(sphere_shell_mesh, m)?)?;
+    m.add("SimulationError", m.py().get_type::<SimulationError>())?;
+    Ok(())
+}

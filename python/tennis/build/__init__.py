@@ -1,0 +1,1 @@
+"""Builders: spec -> compiled core model and prestressed (inflated) state."""

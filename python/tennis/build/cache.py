@@ -1,0 +1,61 @@
+"""On-disk cache of prestressed states (inflated balls), keyed by a hash of
+everything that defines them. Writes are atomic (temp file + rename), so a
+killed process never leaves a half-written entry.
+
+Location: ``$TENNIS_CACHE_DIR`` or ``~/.cache/tennis-fe``.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import os
+import tempfile
+from pathlib import Path
+
+import numpy as np
+
+#: bump when the core's relaxation changes what a cached state means
+CACHE_VERSION = 1
+
+
+def cache_dir() -> Path:
+    root = os.environ.get("TENNIS_CACHE_DIR") or Path.home() / ".cache" / "tennis-fe"
+    return Path(root)
+
+
+def key_of(obj) -> str:
+    blob = json.dumps({"v": CACHE_VERSION, "obj": obj}, sort_keys=True, default=_json_default)
+    return hashlib.sha256(blob.encode()).hexdigest()[:24]
+
+
+def _json_default(o):
+    if isinstance(o, np.ndarray):
+        return hashlib.sha256(np.ascontiguousarray(o).tobytes()).hexdigest() + str(o.shape)
+    raise TypeError(type(o))
+
+
+def load(kind: str, key: str) -> dict | None:
+    path = cache_dir() / kind / f"{key}.npz"
+    if not path.exists():
+        return None
+    try:
+        with np.load(path, allow_pickle=False) as z:
+            return {k: z[k] for k in z.files}
+    except (OSError, ValueError):
+        return None
+
+
+def store(kind: str, key: str, arrays: dict) -> Path:
+    folder = cache_dir() / kind
+    folder.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(dir=folder, suffix=".tmp")
+    try:
+        with os.fdopen(fd, "wb") as f:
+            np.savez(f, **arrays)
+        path = folder / f"{key}.npz"
+        os.replace(tmp, path)
+        return path
+    finally:
+        if os.path.exists(tmp):
+            os.unlink(tmp)

@@ -1,0 +1,90 @@
+"""Ball calibration: fit the uncertain rubber relaxation scale and felt
+parameters by least squares to the reference model's rigid-plate rebound speeds
+(reference thesis ``[calibration.ball_rigid_rebound]``), and to nothing else.
+
+The Prony moduli's printed exponents were damaged in the source (only their
+ratios are certain) and the felt's compression curve was never published, so
+these are the parameters the data must decide: ``prony_scale`` (factor on the
+Prony moduli), ``felt_modulus`` [Pa] and ``felt_hysteresis`` [-]. The fit uses
+scipy.optimize.least_squares (the ``fit`` extra) in scaled, bounded variables.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+import tennis
+
+#: reference thesis [calibration.ball_rigid_rebound]: inbound [m/s] -> rebound [m/s]
+REBOUND_TARGET = {
+    "inbound_speed": [5.0, 10.0, 15.0, 20.0, 25.0, 30.0],
+    "rebound_speed": [3.87, 7.33, 10.35, 12.86, 14.69, 15.99],
+}
+
+#: name -> (lower, upper, log-scaled)
+PARAMETERS = {
+    "prony_scale": (0.2, 5.0, True),
+    "felt_modulus": (0.3e6, 20e6, True),
+    "felt_hysteresis": (0.05, 1.0, False),
+}
+
+
+def rebound_speeds(ball: dict, speeds, *, mesh: str, threads: int = 0) -> np.ndarray:
+    """Rebound speed [m/s] of perpendicular impacts on a rigid plate, one per inbound speed [m/s]."""
+    out = []
+    for s in speeds:
+        spec = tennis.spec_from_dict({"speed": float(s), "mesh": mesh, "friction": 0.0, "ball": dict(ball)})
+        out.append(tennis.run(spec, threads=threads).summary["rebound_speed"])
+    return np.array(out)
+
+
+def _to_unit(name, v):
+    lo, hi, log = PARAMETERS[name]
+    return (math.log(v / lo) / math.log(hi / lo)) if log else (v - lo) / (hi - lo)
+
+
+def _from_unit(name, u):
+    lo, hi, log = PARAMETERS[name]
+    return lo * (hi / lo) ** u if log else lo + u * (hi - lo)
+
+
+def calibrate_ball(*, mesh: str = "default", start: dict | None = None, threads: int = 0, max_evaluations: int = 60,
+                   progress=None) -> dict:
+    """Fit PARAMETERS; returns the fitted values, the per-speed residuals [m/s] and the RMSE [m/s]."""
+    try:
+        from scipy.optimize import least_squares
+    except ImportError as e:
+        raise ImportError("calibration needs scipy: pip install 'tennis-fe[fit]'") from e
+    from tennis.presets.ball import PRINCE_TOUR
+
+    names = list(PARAMETERS)
+    start = {n: (start or {}).get(n, PRINCE_TOUR[n]) for n in names}
+    speeds = REBOUND_TARGET["inbound_speed"]
+    target = np.array(REBOUND_TARGET["rebound_speed"])
+    history = []
+
+    def residual(u):
+        ball = {n: _from_unit(n, float(x)) for n, x in zip(names, u)}
+        r = rebound_speeds(ball, speeds, mesh=mesh, threads=threads) - target
+        history.append((ball, r))
+        if progress:
+            progress(f"eval {len(history)}: {ball} rmse {math.sqrt(np.mean(r ** 2)):.3f} m/s")
+        return r
+
+    u0 = np.array([np.clip(_to_unit(n, start[n]), 0.0, 1.0) for n in names])
+    fit = least_squares(residual, u0, bounds=(0.0, 1.0), diff_step=0.02, x_scale=1.0, max_nfev=max_evaluations,
+                        xtol=1e-3, ftol=1e-4)
+    best_ball, best_r = min(history, key=lambda h: float(np.sum(h[1] ** 2)))
+    return {
+        "parameters": best_ball,
+        "speeds": speeds,
+        "target": target.tolist(),
+        "predicted": (target + best_r).tolist(),
+        "residuals": best_r.tolist(),
+        "rmse": float(math.sqrt(np.mean(best_r ** 2))),
+        "evaluations": len(history),
+        "mesh": mesh,
+        "status": fit.message,
+    }

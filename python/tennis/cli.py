@@ -1,0 +1,211 @@
+"""The ``tennis`` command. Every simulation subcommand has ``--json``.
+
+Bad input prints one line naming the field, its value, the allowed range and
+the unit, and exits with code 2.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from pathlib import Path
+
+from tennis.errors import SimulationError, SpecError
+from tennis.mesh.ball import MESH_PRESETS
+from tennis.presets.surfaces import SURFACES
+from tennis.spec.ball import VARIANTS
+
+SUMMARY_KEYS = ("rebound_speed", "cor", "tangential_cor", "rebound_angle_deg", "rebound_spin", "contact_time_ms",
+                "peak_force_n", "max_deformation_mm", "energy_error", "hourglass_ratio", "steps", "wall_time_s")
+
+
+class _Parser(argparse.ArgumentParser):
+    def error(self, message):
+        self.exit(2, f"{self.prog}: error: {message}\n")
+
+
+def _sweep(text: str) -> list[float]:
+    try:
+        start, stop, step = (float(p) for p in text.split(":"))
+    except ValueError:
+        raise SpecError(f"sweep = {text!r}: expected START:STOP:STEP in m/s, e.g. 5:30:5") from None
+    if step <= 0 or stop < start:
+        raise SpecError(f"sweep = {text!r}: needs STEP > 0 m/s and STOP >= START")
+    n = int(round((stop - start) / step))
+    return [start + i * step for i in range(n + 1)]
+
+
+def _ball_surface_spec(a, speed: float) -> dict:
+    d = {"speed": speed, "angle": a.angle, "spin": a.spin, "variant": a.variant, "temperature": a.temperature,
+         "surface": a.surface, "mesh": a.mesh}
+    if a.friction is not None:
+        d["friction"] = a.friction
+    return d
+
+
+def _json_summary(s: dict) -> dict:
+    out = {k: s[k] for k in SUMMARY_KEYS}
+    out["inbound"] = s["inbound"]
+    out["rebound_sidespin"] = s["rebound_sidespin"]
+    out["max_com_displacement_mm"] = s["max_com_displacement_mm"]
+    out["inflated_diameter_mm"] = s["inflated_diameter_mm"]
+    return out
+
+
+def _table(rows: list[dict]) -> str:
+    cols = [("speed_in", "m/s"), ("rebound_speed", "m/s"), ("cor", "-"), ("rebound_angle_deg", "deg"),
+            ("rebound_spin", "rad/s"), ("contact_time_ms", "ms"), ("peak_force_n", "N"),
+            ("max_deformation_mm", "mm"), ("energy_error", "-"), ("steps", "-"), ("wall_time_s", "s")]
+    head = " ".join(f"{c:>18}" for c, _ in cols)
+    units = " ".join(f"{'[' + u + ']':>18}" for _, u in cols)
+    lines = [head, units]
+    for r in rows:
+        vals = []
+        for c, _ in cols:
+            v = r["inbound"]["speed"] if c == "speed_in" else r[c]
+            vals.append(f"{v:>18.4g}" if isinstance(v, (int, float)) else f"{str(v):>18}")
+        lines.append(" ".join(vals))
+    return "\n".join(lines)
+
+
+def cmd_ball_surface(a) -> int:
+    import tennis
+
+    speeds = _sweep(a.sweep) if a.sweep else [a.speed]
+    specs = [tennis.spec_from_dict(_ball_surface_spec(a, s)) for s in speeds]  # validate all first
+    rows = []
+    for i, spec in enumerate(specs):
+        r = tennis.run(spec, threads=a.threads)
+        rows.append(r.summary)
+        if a.out:
+            out = Path(a.out)
+            out.mkdir(parents=True, exist_ok=True)
+            stem = f"ball_surface_{spec.speed:g}ms"
+            _atomic_write(out / f"{stem}.json", json.dumps(r.summary, indent=2))
+            try:
+                r.plot(out / f"{stem}.png")
+            except ImportError as e:
+                print(f"note: {e}", file=sys.stderr)
+    if a.json:
+        objs = [_json_summary(s) for s in rows]
+        print(json.dumps(objs if a.sweep else objs[0], indent=2))
+    else:
+        print(_table(rows))
+    return 0
+
+
+def _atomic_write(path: Path, text: str) -> None:
+    tmp = path.with_suffix(path.suffix + ".tmp")
+    tmp.write_text(text)
+    tmp.replace(path)
+
+
+def cmd_itf_ball(a) -> int:
+    from tennis.itf import drop_test
+
+    r = drop_test(mesh=a.mesh, variant=a.variant, temperature=a.temperature, threads=a.threads)
+    if a.json:
+        print(json.dumps(r, indent=2))
+    else:
+        verdict = "PASS" if r["pass"] else "FAIL"
+        print(f"ITF rebound test (type 2 ball): drop {r['drop_height_m']:.2f} m -> impact {r['impact_speed']:.3f} m/s, "
+              f"rebound {r['rebound_speed']:.3f} m/s, height {r['rebound_height_m']:.3f} m "
+              f"(allowed {r['allowed_m'][0]:.2f}-{r['allowed_m'][1]:.2f} m): {verdict}")
+    return 0
+
+
+def cmd_calibrate_ball(a) -> int:
+    from tennis.calibrate import calibrate_ball
+
+    r = calibrate_ball(mesh=a.mesh, threads=a.threads, max_evaluations=a.max_evaluations,
+                       progress=None if a.json else print)
+    print(json.dumps(r, indent=2) if a.json else
+          f"fitted {r['parameters']}\nRMSE {r['rmse']:.3f} m/s over {len(r['speeds'])} speeds "
+          f"({r['evaluations']} evaluations)")
+    return 0
+
+
+def cmd_demo(a) -> int:
+    import tennis
+
+    spec = tennis.spec_from_dict({"speed": 30.0})
+    r = tennis.run(spec, threads=a.threads)
+    print("Default ball, 30 m/s perpendicular onto a hard court:")
+    print(_table([r.summary]))
+    out = Path(a.out)
+    out.mkdir(parents=True, exist_ok=True)
+    r.plot(out / "demo.png")
+    _atomic_write(out / "demo.json", json.dumps(r.summary, indent=2))
+    print(f"plot: {out / 'demo.png'}")
+    return 0
+
+
+def build_parser() -> argparse.ArgumentParser:
+    p = _Parser(prog="tennis", description="Finite-element simulation of tennis impacts (SI units unless a flag says otherwise).")
+    sub = p.add_subparsers(dest="command", required=True, parser_class=_Parser)
+
+    def ball_options(q, *, speed=True):
+        if speed:
+            q.add_argument("--speed", type=float, default=20.0, help="inbound speed [m/s] (0, 80]")
+            q.add_argument("--angle", type=float, default=0.0, help="inbound angle from the surface normal [deg] [0, 85)")
+            q.add_argument("--spin", type=float, default=0.0, help="inbound spin [rad/s], + = topspin, |spin| <= 1500")
+        q.add_argument("--variant", default="pressurised-ball", help=f"ball variant: {', '.join(VARIANTS)}")
+        q.add_argument("--temperature", type=float, default=22.0, help="ball temperature [degC] 0..50")
+        q.add_argument("--mesh", default="default", help=f"ball mesh: {', '.join(MESH_PRESETS)}")
+        q.add_argument("--threads", type=int, default=0, help="core threads (0 = all cores)")
+        q.add_argument("--json", action="store_true", help="print JSON instead of a table")
+
+    q = sub.add_parser("ball-surface", help="ball on a rigid surface")
+    ball_options(q)
+    q.add_argument("--surface", default="hard", help=f"surface preset: {', '.join(SURFACES)}")
+    q.add_argument("--friction", type=float, default=None, help="ball-surface friction coefficient [-] (overrides --surface)")
+    q.add_argument("--sweep", default=None, help="speeds START:STOP:STEP [m/s], e.g. 5:30:5")
+    q.add_argument("--out", default=None, help="folder for JSON summaries and PNG plots")
+    q.set_defaults(func=cmd_ball_surface)
+
+    itf = sub.add_parser("itf", help="virtual ITF tests").add_subparsers(dest="what", required=True, parser_class=_Parser)
+    q = itf.add_parser("ball", help="ITF drop test: 2.54 m onto a rigid surface, rebound 1.35-1.47 m")
+    ball_options(q, speed=False)
+    q.set_defaults(func=cmd_itf_ball)
+
+    cal = sub.add_parser("calibrate", help="fit uncertain parameters").add_subparsers(dest="what", required=True, parser_class=_Parser)
+    q = cal.add_parser("ball", help="fit Prony scale and felt to [calibration.ball_rigid_rebound] (needs the fit extra)")
+    q.add_argument("--mesh", default="default", help=f"ball mesh: {', '.join(MESH_PRESETS)}")
+    q.add_argument("--threads", type=int, default=0, help="core threads (0 = all cores)")
+    q.add_argument("--max-evaluations", type=int, default=60, help="most simulation sweeps")
+    q.add_argument("--json", action="store_true", help="print JSON")
+    q.set_defaults(func=cmd_calibrate_ball)
+
+    q = sub.add_parser("demo", help="the demo shot: print a table, write a PNG")
+    q.add_argument("--out", default="out/demo", help="folder for the plot")
+    q.add_argument("--threads", type=int, default=0, help="core threads (0 = all cores)")
+    q.set_defaults(func=cmd_demo)
+
+    try:
+        from tennis.study.cli import register
+    except ImportError:
+        pass
+    else:
+        register(sub)
+    return p
+
+
+def main(argv=None) -> int:
+    parser = build_parser()
+    a = parser.parse_args(argv)
+    try:
+        return int(a.func(a) or 0)
+    except SpecError as e:
+        print(f"tennis: error: {e}", file=sys.stderr)
+        return 2
+    except SimulationError as e:
+        print(f"tennis: {e.args[0] if e.args else e}", file=sys.stderr)
+        return 3
+    except ImportError as e:
+        print(f"tennis: {e}", file=sys.stderr)
+        return 2
+
+
+if __name__ == "__main__":
+    sys.exit(main())

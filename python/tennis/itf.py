@@ -1,0 +1,27 @@
+"""Virtual ITF tests. Ball rebound (ITF Rules of Tennis, Appendix I; reference
+thesis ``[itf.ball_type2]``): dropped from 2.54 m onto a rigid surface, a type-2
+ball must rebound to 1.35–1.47 m. Air drag over the drop is neglected
+(v = sqrt(2 g h)); the rebound height is v_out²/(2g)."""
+
+from __future__ import annotations
+
+import math
+
+import tennis
+
+GRAVITY = 9.80665  # m/s^2
+DROP_HEIGHT = 2.54  # m
+REBOUND_HEIGHT = (1.35, 1.47)  # m
+
+
+def drop_test(*, mesh: str = "default", variant: str = "pressurised-ball", temperature: float = 22.0,
+              threads: int = 0) -> dict:
+    v_in = math.sqrt(2 * GRAVITY * DROP_HEIGHT)
+    spec = tennis.spec_from_dict({"speed": v_in, "mesh": mesh, "variant": variant, "temperature": temperature,
+                                  "friction": 0.0})
+    r = tennis.run(spec, threads=threads)
+    v_out = r.summary["cor"] * v_in
+    h = v_out ** 2 / (2 * GRAVITY)
+    return {"drop_height_m": DROP_HEIGHT, "impact_speed": v_in, "rebound_speed": v_out, "rebound_height_m": h,
+            "allowed_m": list(REBOUND_HEIGHT), "pass": REBOUND_HEIGHT[0] <= h <= REBOUND_HEIGHT[1],
+            "cor": r.summary["cor"], "contact_time_ms": r.summary["contact_time_ms"]}

@@ -1,0 +1,1 @@
+"""Meshes: the ball's cubed-sphere hexahedral layers."""

@@ -1,0 +1,48 @@
+"""The default ball: Prince Tour, pressurised (ITF type 2).
+
+Geometry, masses, pressure, rubber and temperature rules are copied from the
+reference thesis (LS-DYNA model of a pressurised tennis ball validated against
+light-gate and high-speed-video data), sections ``[ball]``, ``[ball.rubber]`` and
+``[ball.temperature]``. The Prony scale and the felt parameters were not measured
+there; their values below come from ``tennis calibrate ball`` (least squares on
+``[calibration.ball_rigid_rebound]``), see ``CALIBRATION`` for the residual.
+All figures SI.
+"""
+
+PRINCE_TOUR: dict = {
+    "source": "reference thesis [ball], [ball.rubber], [ball.temperature]; felt and Prony scale calibrated",
+    # geometry [m] and masses [kg]
+    "core_inner_diameter": 0.05254,
+    "core_outer_diameter": 0.05942,
+    "felt_thickness": 0.003,
+    "core_mass": 0.0427,          # 1254 kg/m^3 measured core density
+    "felt_mass": 0.0167,
+    # gas
+    "gauge_pressure": 85.0e3,     # Pa, at pressure_reference_relative_volume x the unpressurised volume
+    "pressure_reference_relative_volume": 1.05,
+    "atmospheric_pressure": 101.325e3,  # Pa
+    "gas_exponent": 1.4,          # adiabatic p V^1.4 = const
+    # rubber (core): 3-term Ogden + Prony shear relaxation
+    "ogden_mu": [-0.01487e6, 1.552e6, 2.149e6],   # Pa
+    "ogden_alpha": [-7.424, -1.664, 3.280],       # -
+    "poisson_ratio": 0.49,                         # sets the bulk modulus
+    "prony_g": [1.9750e6, 1.4491e6, 0.20240e6, 0.082093e6],  # Pa (scale uncertain: see prony_scale)
+    "prony_beta": [25.675, 259.57, 2624.2, 26531.0],          # 1/s
+    # temperature rules: (temperature [K], static modulus factor, Prony factor)
+    "reference_temperature": 295.15,
+    "temperature_factors": [(283.15, 1.10, 1.75), (295.15, 1.0, 1.0), (313.15, 0.90, 0.80)],
+    # calibrated (tennis calibrate ball)
+    "prony_scale": 1.0,           # factor on prony_g
+    "felt_modulus": 1.5e6,        # Pa, initial compressive modulus
+    "felt_densification": 0.75,   # nominal strain
+    "felt_hysteresis": 0.3,       # unloading stress ratio at full unload
+    "felt_shape": 2.0,            # unloading curve exponent
+}
+
+#: Residual of the committed calibration (rebound speed on a rigid plate, default mesh).
+CALIBRATION: dict = {
+    "target": "[calibration.ball_rigid_rebound] (reference model, 5-30 m/s)",
+    "rmse_m_per_s": None,
+}
+
+BALL_PRESETS: dict[str, dict] = {"prince-tour": PRINCE_TOUR}

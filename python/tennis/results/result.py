@@ -1,0 +1,36 @@
+"""Result of one run: ``summary`` (JSON-able numbers), ``history`` (arrays) and
+``plot(path)``."""
+
+from __future__ import annotations
+
+import json
+from dataclasses import dataclass, field
+
+import numpy as np
+
+
+@dataclass
+class Result:
+    """summary: dict of numbers (units in the key names or tennis docs);
+    history: dict of arrays, one entry per output time: time [s], normal_force [N],
+    tangential_force [N] (t, 3), com_x [m] (t, 3), com_v [m/s] (t, 3), omega [rad/s]
+    (t, 3), extent_normal [m], gas_pressure [Pa], gas_volume [m^3], dt [s] and
+    energy: dict of [J] arrays (kinetic, internal, strain, viscous,
+    material_dissipation, hourglass, gas, contact, friction, external, total);
+    snapshot_x: node positions [m] (n, 3) at the largest deformation;
+    spec: the normalised spec dict."""
+
+    summary: dict
+    history: dict
+    spec: dict
+    snapshot_x: np.ndarray | None = None
+    mesh: object = field(default=None, repr=False)
+
+    def to_json(self) -> str:
+        return json.dumps(self.summary, indent=2)
+
+    def plot(self, path) -> None:
+        """PNG: force–time, deformation–time and a cross-section at maximum deformation."""
+        from tennis.results.plot import plot_ball_impact
+
+        plot_ball_impact(self, path)

@@ -1,0 +1,78 @@
+"""The ball spec: preset, variant, temperature, mesh and calibrated parameters."""
+
+from __future__ import annotations
+
+import dataclasses
+from dataclasses import dataclass
+
+from tennis.errors import SpecError, check_choice, check_range
+from tennis.mesh.ball import MESH_PRESETS
+from tennis.presets.ball import BALL_PRESETS
+
+VARIANTS = ("pressurised-ball", "punctured-ball", "pressurised-core", "punctured-core")
+
+
+@dataclass(frozen=True)
+class BallSpec:
+    """A ball. Defaults come from the preset.
+
+    preset: ball preset name; variant: one of VARIANTS; temperature: [degC], 0..50;
+    mesh: "coarse" | "default" | "fine". The remaining fields override the preset's
+    calibrated parameters (None = preset value): prony_scale [-] (factor on the
+    Prony moduli), felt_modulus [Pa], felt_hysteresis [-], felt_densification [-],
+    felt_shape [-], gauge_pressure [Pa] at the reference volume.
+    """
+
+    preset: str = "prince-tour"
+    variant: str = "pressurised-ball"
+    temperature: float = 22.0
+    mesh: str = "default"
+    prony_scale: float | None = None
+    felt_modulus: float | None = None
+    felt_hysteresis: float | None = None
+    felt_densification: float | None = None
+    felt_shape: float | None = None
+    gauge_pressure: float | None = None
+
+    def __post_init__(self):
+        check_choice("ball.preset", self.preset, BALL_PRESETS)
+        check_choice("variant", self.variant, VARIANTS)
+        check_choice("mesh", self.mesh, MESH_PRESETS)
+        object.__setattr__(self, "temperature", check_range("temperature", self.temperature, 0.0, 50.0, "degC"))
+        ranges = {
+            "prony_scale": (0.0, 20.0, "(factor on the Prony moduli, dimensionless)", False),
+            "felt_modulus": (1e4, 1e8, "Pa", False),
+            "felt_hysteresis": (0.0, 1.0, "(unloading stress ratio, dimensionless)", True),
+            "felt_densification": (0.05, 1.0, "(nominal strain, dimensionless)", False),
+            "felt_shape": (0.1, 10.0, "(dimensionless)", False),
+            "gauge_pressure": (0.0, 3e5, "Pa", False),
+        }
+        for name, (lo, hi, unit, lo_open) in ranges.items():
+            v = getattr(self, name)
+            if v is not None:
+                object.__setattr__(self, name, check_range(f"ball.{name}", v, lo, hi, unit, lo_open=lo_open))
+
+    def parameters(self) -> dict:
+        """The preset with this spec's overrides applied."""
+        p = dict(BALL_PRESETS[self.preset])
+        for f in dataclasses.fields(self):
+            v = getattr(self, f.name)
+            if f.name in p and v is not None:
+                p[f.name] = v
+        return p
+
+    @property
+    def has_felt(self) -> bool:
+        return self.variant.endswith("-ball")
+
+    @property
+    def punctured(self) -> bool:
+        return self.variant.startswith("punctured")
+
+    @classmethod
+    def from_dict(cls, d: dict) -> "BallSpec":
+        names = {f.name for f in dataclasses.fields(cls)}
+        unknown = set(d) - names
+        if unknown:
+            raise SpecError(f"unknown ball field(s) {', '.join(sorted(unknown))}: allowed {', '.join(sorted(names))}")
+        return cls(**d)

@@ -1,0 +1,83 @@
+"""The ball–surface shot spec and its dict / hash forms.
+
+Frame: surface z = 0, ball above, travelling in +x. ``angle`` is the inbound
+angle from the surface normal [deg]; ``spin`` [rad/s] is about the axis normal to
+the plane of incidence, positive = topspin (DESIGN.md, "Frames and signs").
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import hashlib
+import json
+from dataclasses import dataclass, field
+
+from tennis.errors import SpecError, check_choice, check_range
+from tennis.presets.surfaces import SURFACES
+from tennis.spec.ball import BallSpec
+
+KINDS = ("ball-surface",)
+
+
+@dataclass(frozen=True)
+class BallSurfaceShot:
+    """A ball hitting a rigid surface.
+
+    speed: inbound speed [m/s], (0, 80]; angle: from the normal [deg], [0, 85);
+    spin: [rad/s], |spin| <= 1500, + = topspin; surface: preset name; friction:
+    Coulomb coefficient [-] overriding the surface's, [0, 2]; ball: BallSpec.
+    """
+
+    speed: float = 20.0
+    angle: float = 0.0
+    spin: float = 0.0
+    surface: str = "hard"
+    friction: float | None = None
+    ball: BallSpec = field(default_factory=BallSpec)
+    kind: str = "ball-surface"
+
+    def __post_init__(self):
+        check_choice("kind", self.kind, KINDS)
+        object.__setattr__(self, "speed", check_range("speed", self.speed, 0.0, 80.0, "m/s", lo_open=True))
+        object.__setattr__(self, "angle", check_range("angle", self.angle, 0.0, 85.0, "deg", hi_open=True))
+        object.__setattr__(self, "spin", check_range("spin", self.spin, -1500.0, 1500.0, "rad/s"))
+        check_choice("surface", self.surface, SURFACES)
+        if self.friction is not None:
+            object.__setattr__(self, "friction", check_range("friction", self.friction, 0.0, 2.0, "(dimensionless)"))
+
+    @property
+    def friction_coefficient(self) -> float:
+        return SURFACES[self.surface] if self.friction is None else self.friction
+
+
+_BALL_KEYS = {"variant", "temperature", "mesh"}
+
+
+def spec_from_dict(d: dict) -> BallSurfaceShot:
+    """Build a validated spec from a flat or nested dict (see module docstring)."""
+    d = dict(d)
+    ball = dict(d.pop("ball", None) or {})
+    for key in list(d):
+        if key.startswith("ball."):
+            ball[key[5:]] = d.pop(key)
+        elif key in _BALL_KEYS:
+            ball[key] = d.pop(key)
+    names = {f.name for f in dataclasses.fields(BallSurfaceShot)} - {"ball"}
+    unknown = set(d) - names
+    if unknown:
+        raise SpecError(
+            f"unknown field(s) {', '.join(sorted(unknown))}: allowed {', '.join(sorted(names | _BALL_KEYS | {'ball'}))}"
+        )
+    return BallSurfaceShot(ball=BallSpec.from_dict(ball), **d)
+
+
+def spec_to_dict(spec: BallSurfaceShot) -> dict:
+    """The full, normalised dict (every default filled in); round-trips through spec_from_dict."""
+    d = dataclasses.asdict(spec)
+    return d
+
+
+def spec_hash(spec) -> str:
+    """Stable hex digest of a spec (or of any JSON-able dict)."""
+    d = spec_to_dict(spec) if dataclasses.is_dataclass(spec) else spec
+    return hashlib.sha256(json.dumps(d, sort_keys=True, default=str).encode()).hexdigest()[:20]
