@@ -25,7 +25,7 @@ demo: wheel
 test: EXTRAS = test
 test: wheel
 	cargo test --release --workspace --exclude fe-py
-	cd tests && ../$(BIN)/python -m pytest -q -p no:cacheprovider ..
+	$(BIN)/python -m pytest -q -p no:cacheprovider tests
 
 bench:
 	cargo bench -p fe-benches

@@ -5,7 +5,8 @@ parameters by least squares to the reference model's rigid-plate rebound speeds
 The Prony moduli's printed exponents were damaged in the source (only their
 ratios are certain) and the felt's compression curve was never published, so
 these are the parameters the data must decide: ``prony_scale`` (factor on the
-Prony moduli), ``felt_modulus`` [Pa] and ``felt_hysteresis`` [-]. The fit uses
+Prony moduli), ``felt_modulus`` [Pa] and ``felt_viscosity`` [-] (factor on the
+felt's volumetric damping). The fit uses
 scipy.optimize.least_squares (the ``fit`` extra) in scaled, bounded variables.
 """
 
@@ -23,11 +24,14 @@ REBOUND_TARGET = {
     "rebound_speed": [3.87, 7.33, 10.35, 12.86, 14.69, 15.99],
 }
 
-#: name -> (lower, upper, log-scaled)
+#: name -> (lower, upper, log-scaled). The felt's hysteresis, densification and
+#: unloading shape stay at their preset values: with six data points the fit can
+#: decide three parameters, and these three move the low-speed (Prony), mid-speed
+#: (felt stiffness) and high-speed (felt viscosity) rebound most independently.
 PARAMETERS = {
-    "prony_scale": (0.2, 5.0, True),
-    "felt_modulus": (0.3e6, 20e6, True),
-    "felt_hysteresis": (0.05, 1.0, False),
+    "prony_scale": (0.1, 10.0, True),
+    "felt_modulus": (0.05e6, 5e6, True),
+    "felt_viscosity": (0.0, 3.3, False),
 }
 
 
@@ -36,7 +40,11 @@ def rebound_speeds(ball: dict, speeds, *, mesh: str, threads: int = 0) -> np.nda
     out = []
     for s in speeds:
         spec = tennis.spec_from_dict({"speed": float(s), "mesh": mesh, "friction": 0.0, "ball": dict(ball)})
-        out.append(tennis.run(spec, threads=threads).summary["rebound_speed"])
+        try:
+            out.append(tennis.run(spec, threads=threads).summary["rebound_speed"])
+        except tennis.SimulationError:
+            # a parameter set that crushes the felt flat is as far from the data as a dead ball
+            out.append(0.0)
     return np.array(out)
 
 

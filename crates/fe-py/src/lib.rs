@@ -298,10 +298,39 @@ fn sphere_shell_mesh<'py>(py: Python<'py>, cells: usize, radii: Vec<f64>) -> PyR
     Ok(d)
 }
 
+/// One hexahedron through the production kernel, for tests against a reference
+/// implementation: reference nodes `x_ref` and current nodes `x` [m], shape (8, 3).
+/// Returns (nodal forces [N] (8, 3), stored energy [J], hourglass energy [J]).
+#[pyfunction]
+fn hex_kernel_forces<'py>(
+    py: Python<'py>,
+    x_ref: PyReadonlyArray2<f64>,
+    x: PyReadonlyArray2<f64>,
+    part: &Bound<'py, PyDict>,
+) -> PyResult<(Bound<'py, numpy::PyArray2<f64>>, f64, f64)> {
+    use fe_core::element::hex8::HexReference;
+    use fe_core::element::solid::{hex_kernel, SolidOptions};
+    let r = vec3s(&x_ref, "x_ref")?;
+    let c = vec3s(&x, "x")?;
+    if r.len() != 8 || c.len() != 8 {
+        return Err(PyValueError::new_err("x_ref and x must have shape (8, 3)"));
+    }
+    let r: [Vec3; 8] = std::array::from_fn(|a| r[a]);
+    let c: [Vec3; 8] = std::array::from_fn(|a| c[a]);
+    let reference = HexReference::new(&r).ok_or_else(|| PyValueError::new_err("x_ref has a non-positive Jacobian"))?;
+    let part = part_from(part)?;
+    let mut history = fe_core::state::HexHistory::default();
+    let mut f = [Vec3::zeros(); 8];
+    let out = hex_kernel(&part, &reference, &c, &[Vec3::zeros(); 8], &mut history, SolidOptions { dt: 0.0, viscoelastic: false }, &mut f)
+        .map_err(|j| PyValueError::new_err(format!("element inverted, J = {j}")))?;
+    Ok((to_array2(&f).into_pyarray(py), out.strain_energy, out.hourglass_energy))
+}
+
 #[pymodule]
 fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<Model>()?;
     m.add_function(wrap_pyfunction!(sphere_shell_mesh, m)?)?;
+    m.add_function(wrap_pyfunction!(hex_kernel_forces, m)?)?;
     m.add("SimulationError", m.py().get_type::<SimulationError>())?;
     Ok(())
 }

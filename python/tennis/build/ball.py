@@ -55,6 +55,11 @@ def _parts(ball: BallSpec, p: dict, volumes: tuple[float, float]) -> list[dict]:
             "foam_modulus": p["felt_modulus"], "foam_densification": p["felt_densification"],
             "foam_hysteresis": p["felt_hysteresis"], "foam_shape": p["felt_shape"],
             "hourglass_coef": HOURGLASS_COEF,
+            # The felt's rate-dependent (viscous) loss: volumetric damping of the bulk-viscosity
+            # form, q = rho l (c1^2 l e'^2 - c0 c e'), scaled by the calibrated felt_viscosity
+            # (1 = LS-DYNA's default 0.06 / 1.5). Its sound speed follows the densification
+            # tangent, so the loss grows with impact speed as the felt crushes.
+            "bulk_linear": 0.06 * p["felt_viscosity"], "bulk_quadratic": 1.5 * p["felt_viscosity"],
         })
     return parts
 

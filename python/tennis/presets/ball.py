@@ -32,17 +32,22 @@ PRINCE_TOUR: dict = {
     "reference_temperature": 295.15,
     "temperature_factors": [(283.15, 1.10, 1.75), (295.15, 1.0, 1.0), (313.15, 0.90, 0.80)],
     # calibrated (tennis calibrate ball)
-    "prony_scale": 1.0,           # factor on prony_g
-    "felt_modulus": 1.5e6,        # Pa, initial compressive modulus
-    "felt_densification": 0.75,   # nominal strain
-    "felt_hysteresis": 0.3,       # unloading stress ratio at full unload
-    "felt_shape": 2.0,            # unloading curve exponent
+    "prony_scale": 3.0947,           # factor on prony_g
+    "felt_modulus": 0.27708e6,       # Pa, initial compressive modulus
+    "felt_densification": 0.9,    # nominal strain (fixed in the fit)
+    "felt_hysteresis": 0.05,      # unloading stress ratio at full unload (fixed in the fit)
+    "felt_shape": 6.0,            # unloading curve exponent (fixed in the fit)
+    "felt_viscosity": 2.1812,       # factor on the felt's volumetric damping (1 = LS-DYNA default bulk viscosity)
 }
 
 #: Residual of the committed calibration (rebound speed on a rigid plate, default mesh).
 CALIBRATION: dict = {
     "target": "[calibration.ball_rigid_rebound] (reference model, 5-30 m/s)",
-    "rmse_m_per_s": None,
+    "mesh": "default",
+    "rmse_m_per_s": 0.131,
+    "evaluations": 17,
+    "note": "scipy least_squares (trust region, bounded, scaled); the objective is noisy at the 0.1 m/s level "
+            "(contact discretisation), so the best evaluated point is kept",
 }
 
 BALL_PRESETS: dict[str, dict] = {"prince-tour": PRINCE_TOUR}

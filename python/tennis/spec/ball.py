@@ -20,7 +20,8 @@ class BallSpec:
     mesh: "coarse" | "default" | "fine". The remaining fields override the preset's
     calibrated parameters (None = preset value): prony_scale [-] (factor on the
     Prony moduli), felt_modulus [Pa], felt_hysteresis [-], felt_densification [-],
-    felt_shape [-], gauge_pressure [Pa] at the reference volume.
+    felt_shape [-], felt_viscosity [-] (factor on the felt's volumetric damping),
+    gauge_pressure [Pa] at the reference volume.
     """
 
     preset: str = "prince-tour"
@@ -32,6 +33,7 @@ class BallSpec:
     felt_hysteresis: float | None = None
     felt_densification: float | None = None
     felt_shape: float | None = None
+    felt_viscosity: float | None = None
     gauge_pressure: float | None = None
 
     def __post_init__(self):
@@ -45,6 +47,7 @@ class BallSpec:
             "felt_hysteresis": (0.0, 1.0, "(unloading stress ratio, dimensionless)", True),
             "felt_densification": (0.05, 1.0, "(nominal strain, dimensionless)", False),
             "felt_shape": (0.1, 10.0, "(dimensionless)", False),
+            "felt_viscosity": (0.0, 3.3, "(factor on the felt's volumetric damping, dimensionless)", False),
             "gauge_pressure": (0.0, 3e5, "Pa", False),
         }
         for name, (lo, hi, unit, lo_open) in ranges.items():

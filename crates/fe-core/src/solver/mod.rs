@@ -112,9 +112,9 @@ pub fn run(model: &Model, state: &mut State, opts: &RunOptions) -> Result<RunOut
     let normal = model.plane.as_ref().map_or(Vec3::z(), |p| p.normal);
     let mut clock = [0.0f64; 3];
 
+    watchdog::check_finite(model, state, |_| Vec3::zeros())?;
     let solid0 = SolidOptions { dt: 0.0, viscoelastic: opts.viscoelastic };
-    let mut totals = evaluate(model, state, &mut buffers, &mut forces, &dx, solid0)
-        .map_err(|b| watchdog::element_error(model, state, DivergenceKind::InvertedElement, b.element, format!("J = {:.3e} at the start", b.volume_ratio)))?;
+    let mut totals = evaluate(model, state, &mut buffers, &mut forces, &dx, solid0).map_err(|b| watchdog::inverted(model, state, b))?;
     let dt_first = opts.dt_scale * totals.dt_element;
     if let Some(plane) = &model.plane {
         state.plane = Some(PlaneState::new(plane, &model.node_mass, dt_first));
@@ -223,7 +223,7 @@ pub fn run(model: &Model, state: &mut State, opts: &RunOptions) -> Result<RunOut
 
         let t1 = std::time::Instant::now();
         totals = evaluate(model, state, &mut buffers, &mut forces, &dx, SolidOptions { dt, viscoelastic: opts.viscoelastic })
-            .map_err(|b| watchdog::element_error(model, state, DivergenceKind::InvertedElement, b.element, format!("volume ratio J = {:.3e}", b.volume_ratio)))?;
+            .map_err(|b| watchdog::inverted(model, state, b))?;
         clock[0] += t1.elapsed().as_secs_f64();
 
         let t2 = std::time::Instant::now();

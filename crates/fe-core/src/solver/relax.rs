@@ -6,7 +6,6 @@
 //! a ball that has been pressurised for a long time.
 
 use crate::element::solid::{SolidBuffers, SolidOptions};
-use crate::error::DivergenceKind;
 use crate::model::Model;
 use crate::state::State;
 use crate::{SimulationError, Vec3};
@@ -50,9 +49,7 @@ pub fn relax(model: &Model, state: &mut State, opts: &RelaxOptions) -> Result<Re
     let mut forces = Forces::new(n);
     let dx = vec![Vec3::zeros(); n];
     let elastic = SolidOptions { dt: 0.0, viscoelastic: false };
-    let inverted = |state: &State, b: crate::element::solid::Inverted| {
-        watchdog::element_error(model, state, DivergenceKind::InvertedElement, b.element, format!("J = {:.3e} during relaxation", b.volume_ratio))
-    };
+    let inverted = |state: &State, b| watchdog::inverted(model, state, b);
     let mut totals = evaluate(model, state, &mut buffers, &mut forces, &dx, elastic).map_err(|b| inverted(state, b))?;
     state.node_v.iter_mut().for_each(|v| *v = Vec3::zeros());
     let mut ke_prev = 0.0;
@@ -63,7 +60,9 @@ pub fn relax(model: &Model, state: &mut State, opts: &RelaxOptions) -> Result<Re
             r2 += forces.total(i).norm_squared();
             l2 += forces.gas[i].norm_squared().max(forces.solid[i].norm_squared());
         }
-        residual = if l2 > 0.0 { (r2 / l2).sqrt() } else { 0.0 };
+        // a floor of 1 µN per node keeps an unloaded model (a punctured ball) from
+        // chasing round-off relative to a load that is itself round-off
+        residual = (r2 / l2.max(n as f64 * 1e-12)).sqrt();
         if residual < opts.tolerance {
             return Ok(RelaxReport { steps: step, residual, converged: true, gas_pressure: totals.gas_pressure, gas_volume: totals.gas_volume });
         }

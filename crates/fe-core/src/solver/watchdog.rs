@@ -26,6 +26,15 @@ pub fn element_error(model: &Model, state: &State, kind: DivergenceKind, element
     }
 }
 
+/// Error for an element whose volume ratio J is not positive (or not finite).
+pub fn inverted(model: &Model, state: &State, b: crate::element::solid::Inverted) -> SimulationError {
+    if b.volume_ratio.is_finite() {
+        element_error(model, state, DivergenceKind::InvertedElement, b.element, format!("element turned inside out, volume ratio J = {:.3e}", b.volume_ratio))
+    } else {
+        element_error(model, state, DivergenceKind::NotFinite, b.element, "element deformation is NaN or infinite".into())
+    }
+}
+
 /// First node whose position, velocity or force is not finite.
 pub fn check_finite(model: &Model, state: &State, force: impl Fn(usize) -> Vec3) -> Result<(), SimulationError> {
     let bad = (0..model.node_count()).find(|&i| {

@@ -1,0 +1,196 @@
+//! Physical invariants of the assembled ball: rigid motion, patch test, energy
+//! balance, determinism across thread counts, and the watchdog's diagnoses.
+
+use fe_core::element::solid::{SolidBuffers, SolidOptions};
+use fe_core::error::DivergenceKind;
+use fe_core::fixtures::{launch, rubber, BallFixture};
+use fe_core::material::Material;
+use fe_core::model::{Model, ModelInput, Part};
+use fe_core::solver::forces::{evaluate, Forces};
+use fe_core::solver::{relax, run, RelaxOptions, RunOptions};
+use fe_core::{Mat3, State, Vec3};
+
+fn solid_forces_at(model: &Model, x: Vec<Vec3>, relaxed: Option<&[Vec3]>) -> Vec<Vec3> {
+    let mut s = match relaxed {
+        Some(r) => State::relaxed_at(model, r.to_vec()),
+        None => State::new(model),
+    };
+    s.node_x = x;
+    let mut b = SolidBuffers::new(model);
+    let mut f = Forces::new(model.node_count());
+    let dx = vec![Vec3::zeros(); model.node_count()];
+    evaluate(model, &mut s, &mut b, &mut f, &dx, SolidOptions { dt: 1e-6, viscoelastic: true }).unwrap();
+    f.solid
+}
+
+fn rotation(axis: Vec3, angle: f64) -> Mat3 {
+    *nalgebra::Rotation3::from_axis_angle(&nalgebra::Unit::new_normalize(axis), angle).matrix()
+}
+
+#[test]
+fn rigid_translation_and_rotation_give_zero_internal_force() {
+    let model = BallFixture::default().model();
+    let r = rotation(Vec3::new(0.3, -1.0, 0.5), 1.1);
+    let t = Vec3::new(0.1, -0.02, 0.3);
+    let moved: Vec<Vec3> = model.node_x0.iter().map(|x| r * x + t).collect();
+    let f = solid_forces_at(&model, moved, None);
+    let worst = f.iter().map(|v| v.norm()).fold(0.0, f64::max);
+    assert!(worst < 1e-9, "largest nodal force {worst} N under rigid motion");
+}
+
+#[test]
+fn rotating_a_prestressed_ball_rotates_its_forces() {
+    let model = BallFixture::default().model();
+    let mut s = State::new(&model);
+    relax(&model, &mut s, &RelaxOptions::default()).unwrap();
+    let x = s.node_x.clone();
+    // perturb so the forces are not zero, then rotate everything rigidly
+    let bumped: Vec<Vec3> = x.iter().enumerate().map(|(i, p)| p + Vec3::new(1e-5 * ((i % 7) as f64 - 3.0), 0.0, 0.0)).collect();
+    let r = rotation(Vec3::new(1.0, 2.0, -0.5), 0.7);
+    let f0 = solid_forces_at(&model, bumped.clone(), Some(&x));
+    let xr: Vec<Vec3> = x.iter().map(|p| r * p).collect();
+    let f1 = solid_forces_at(&model, bumped.iter().map(|p| r * p).collect(), Some(&xr));
+    let scale = f0.iter().map(|v| v.norm()).fold(0.0, f64::max);
+    let worst = f0.iter().zip(&f1).map(|(a, b)| (r * a - b).norm()).fold(0.0, f64::max);
+    assert!(worst < 1e-8 * scale, "objectivity error {worst} of {scale} N");
+}
+
+/// Patch test: a 3×3×3-node block of distorted hexahedra under an affine
+/// displacement of every node; the interior node carries no force and every
+/// element has the same deformation gradient.
+#[test]
+fn patch_test_on_a_distorted_block() {
+    let h = 1e-3;
+    let id = |i: usize, j: usize, k: usize| (i + 3 * j + 9 * k) as u32;
+    let mut node_x = Vec::new();
+    for k in 0..3 {
+        for j in 0..3 {
+            for i in 0..3 {
+                node_x.push(Vec3::new(i as f64, j as f64, k as f64) * h);
+            }
+        }
+    }
+    node_x[id(1, 1, 1) as usize] += Vec3::new(0.21, -0.13, 0.17) * h;
+    node_x[id(1, 0, 1) as usize] += Vec3::new(0.1, 0.0, -0.12) * h;
+    let mut hex_nodes = Vec::new();
+    for k in 0..2 {
+        for j in 0..2 {
+            for i in 0..2 {
+                hex_nodes.push([
+                    id(i, j, k), id(i + 1, j, k), id(i + 1, j + 1, k), id(i, j + 1, k),
+                    id(i, j, k + 1), id(i + 1, j, k + 1), id(i + 1, j + 1, k + 1), id(i, j + 1, k + 1),
+                ]);
+            }
+        }
+    }
+    let part = Part { name: "block".into(), density: 1200.0, material: rubber(0.0), hourglass_coef: 0.1, bulk_linear: 0.0, bulk_quadratic: 0.0 };
+    let model = Model::new(ModelInput { node_x: node_x.clone(), hex_nodes: hex_nodes.clone(), hex_part: vec![0; 8], parts: vec![part], gas: None, plane: None }).unwrap();
+    let a = Mat3::new(1.05, 0.02, 0.0, -0.01, 0.97, 0.03, 0.0, 0.01, 1.02);
+    let moved: Vec<Vec3> = node_x.iter().map(|x| a * x).collect();
+    let f = solid_forces_at(&model, moved.clone(), None);
+    let boundary = f.iter().map(|v| v.norm()).fold(0.0, f64::max);
+    let interior = f[id(1, 1, 1) as usize].norm();
+    assert!(boundary > 1e-3, "the patch must be loaded");
+    assert!(interior < 1e-10 * boundary, "interior node force {interior} N vs boundary {boundary} N");
+    for (e, nodes) in hex_nodes.iter().enumerate() {
+        let xe: [Vec3; 8] = std::array::from_fn(|k| moved[nodes[k] as usize]);
+        assert!((model.hex_ref[e].deformation_gradient(&xe) - a).norm() < 1e-12);
+    }
+}
+
+fn inflated(fx: &BallFixture) -> (Model, Vec<Vec3>) {
+    let model = fx.model();
+    let mut s = State::new(&model);
+    let rep = relax(&model, &mut s, &RelaxOptions::default()).unwrap();
+    assert!(rep.converged);
+    (model, s.node_x)
+}
+
+/// An elastic ball (no viscoelasticity, elastic felt, no bulk viscosity) on a
+/// frictionless plate: kinetic + stored (analytic potentials) energy stays equal
+/// to the impact energy.
+#[test]
+fn elastic_ball_conserves_energy() {
+    let fx = BallFixture { cells: 6, ..Default::default() };
+    let mut model = fx.model();
+    for p in &mut model.parts {
+        p.bulk_linear = 0.0;
+        p.bulk_quadratic = 0.0;
+        if let Material::Foam(f) = &mut p.material {
+            f.hysteresis = 1.0;
+        }
+    }
+    let mut s = State::new(&model);
+    relax(&model, &mut s, &RelaxOptions::default()).unwrap();
+    let mut st = launch(&model, s.node_x, Vec3::new(0.0, 0.0, -15.0), Vec3::zeros());
+    let out = run(&model, &mut st, &RunOptions { viscoelastic: false, ..Default::default() }).unwrap();
+    let e0 = out.history.energy[0].kinetic;
+    let worst = out
+        .history
+        .energy
+        .iter()
+        .map(|e| ((e.kinetic + e.strain + e.hourglass + e.gas + e.contact) - e0).abs() / e0)
+        .fold(0.0, f64::max);
+    assert!(worst < 0.01, "energy error {worst}");
+    assert!(out.energy_error < 0.01, "work-based energy error {}", out.energy_error);
+}
+
+#[test]
+fn results_are_bit_identical_for_one_and_two_threads() {
+    let fx = BallFixture { cells: 4, friction: 0.6, ..Default::default() };
+    let (model, x) = inflated(&fx);
+    let go = |threads: usize| {
+        let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
+        pool.install(|| {
+            let mut st = launch(&model, x.clone(), Vec3::new(8.0, 0.0, -15.0), Vec3::new(0.0, -200.0, 0.0));
+            run(&model, &mut st, &RunOptions { end_time: 2e-3, ..Default::default() }).unwrap();
+            st
+        })
+    };
+    let (a, b) = (go(1), go(2));
+    assert!(a.step > 100);
+    assert_eq!(a.node_x, b.node_x);
+    assert_eq!(a.node_v, b.node_v);
+    assert_eq!(a.energy, b.energy);
+}
+
+#[test]
+fn watchdog_names_the_node_of_a_nan() {
+    let fx = BallFixture { cells: 4, ..Default::default() };
+    let (model, x) = inflated(&fx);
+    let mut st = launch(&model, x, Vec3::new(0.0, 0.0, -10.0), Vec3::zeros());
+    st.node_v[17].x = f64::NAN;
+    let err = run(&model, &mut st, &RunOptions::default()).unwrap_err();
+    assert_eq!(err.kind, DivergenceKind::NotFinite);
+    assert_eq!(err.node, Some(17));
+    assert!(err.part.is_some() && err.element.is_some());
+    assert!(err.to_string().contains("node 17"));
+}
+
+#[test]
+fn watchdog_names_the_part_and_element_of_an_inverted_hexahedron() {
+    let fx = BallFixture { cells: 4, ..Default::default() };
+    let (model, x) = inflated(&fx);
+    let mut st = launch(&model, x, Vec3::new(0.0, 0.0, -10.0), Vec3::zeros());
+    // push the outer face of one felt element below its inner face
+    let e = model.hex_count() - 1;
+    let (c, _) = st.centre_of_mass(&model);
+    for a in 4..8 {
+        let n = model.hex_nodes[e][a] as usize;
+        st.node_x[n] = c + (st.node_x[n] - c) * 0.8;
+    }
+    let err = run(&model, &mut st, &RunOptions::default()).unwrap_err();
+    assert_eq!(err.kind, DivergenceKind::InvertedElement, "{err}");
+    assert_eq!(err.part.as_deref(), Some("felt"));
+    assert!(err.element.is_some());
+}
+
+#[test]
+fn watchdog_stops_an_unstable_run() {
+    let fx = BallFixture { cells: 4, ..Default::default() };
+    let (model, x) = inflated(&fx);
+    let mut st = launch(&model, x, Vec3::new(0.0, 0.0, -20.0), Vec3::zeros());
+    let err = run(&model, &mut st, &RunOptions { dt_scale: 2.5, ..Default::default() }).unwrap_err();
+    assert!(err.time > 0.0, "{err}");
+    assert!(err.to_string().contains("diverged"));
+}

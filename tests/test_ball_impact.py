@@ -1,0 +1,87 @@
+"""Whole impacts of the ball on a rigid surface (coarse mesh)."""
+
+import math
+
+import numpy as np
+import pytest
+
+import tennis
+
+
+def run(**kw):
+    kw.setdefault("mesh", "coarse")
+    return tennis.run(tennis.spec_from_dict(kw))
+
+
+def test_perpendicular_impact_summary_is_complete_and_balanced():
+    r = run(speed=20.0)
+    s = r.summary
+    for key in ("rebound_speed", "cor", "rebound_angle_deg", "rebound_spin", "contact_time_ms", "peak_force_n",
+                "max_deformation_mm", "max_com_displacement_mm", "energy_error", "hourglass_ratio", "steps",
+                "wall_time_s", "inflated_diameter_mm"):
+        assert s[key] is not None and np.isfinite(s[key]), key
+    assert 0.4 < s["cor"] < 0.95
+    assert abs(s["rebound_angle_deg"]) < 0.5 and abs(s["rebound_spin"]) < 1.0
+    assert 2.0 < s["contact_time_ms"] < 7.0
+    assert s["energy_error"] < 0.01
+    assert s["hourglass_ratio"] < 0.2
+    e = r.history["energy"]
+    assert e["total"][-1] == pytest.approx(e["total"][0], rel=0.01)
+    assert e["kinetic"][0] == pytest.approx(0.5 * 0.0594 * 20.0 ** 2, rel=0.01)
+
+
+def test_oblique_impact_with_friction_gains_topspin_and_loses_tangential_speed():
+    r = run(speed=20.0, angle=40.0, spin=0.0)
+    s = r.summary
+    assert s["rebound_spin"] > 50.0  # rad/s, topspin from friction at the contact
+    assert 0.0 < s["tangential_cor"] < 1.0
+    assert s["rebound_angle_deg"] > 0.0
+    # friction acts backwards on the ball while it slides
+    ft = r.history["tangential_force"][:, 0]
+    assert ft.min() < -10.0
+
+
+def test_backspin_reverses_the_friction_force_and_lowers_the_rebound_angle():
+    plain = run(speed=20.0, angle=40.0, spin=0.0).summary
+    spun = run(speed=20.0, angle=40.0, spin=-300.0)
+    assert spun.summary["rebound_angle_deg"] < plain["rebound_angle_deg"]
+    assert spun.summary["rebound_spin"] < plain["rebound_spin"]
+
+
+def test_frictionless_surface_keeps_the_tangential_speed():
+    s = run(speed=15.0, angle=30.0, friction=0.0).summary
+    assert s["tangential_cor"] == pytest.approx(1.0, abs=0.01)
+    assert abs(s["rebound_spin"]) < 2.0
+
+
+def test_thread_count_does_not_change_the_answer():
+    a = tennis.run(tennis.spec_from_dict({"speed": 18.0, "angle": 20.0, "spin": 100.0, "mesh": "coarse"}), threads=1)
+    b = tennis.run(tennis.spec_from_dict({"speed": 18.0, "angle": 20.0, "spin": 100.0, "mesh": "coarse"}), threads=2)
+    np.testing.assert_array_equal(a.history["com_v"], b.history["com_v"])
+    assert a.summary["rebound_speed"] == b.summary["rebound_speed"]
+
+
+def test_a_diverging_run_raises_simulation_error_with_a_diagnosis():
+    from tennis.build.ball import build_ball
+    from tennis.run import launch_state
+
+    ball = build_ball(tennis.BallSpec(mesh="coarse"))
+    x, v = launch_state(ball.node_x, ball.model.node_mass, speed=10.0, angle_deg=0.0, spin=0.0)
+    v[5, 0] = math.nan
+    with pytest.raises(tennis.SimulationError) as e:
+        ball.model.run(x, v)
+    msg = e.value.args[0]
+    assert "diverged" in msg and "node 5" in msg and "part" in msg and "t = " in msg
+
+
+@pytest.mark.parametrize("variant", ["punctured-ball", "pressurised-core", "punctured-core"])
+def test_every_variant_runs(variant):
+    s = run(speed=15.0, variant=variant).summary
+    assert 0.2 < s["cor"] < 0.98 and s["energy_error"] < 0.02
+
+
+def test_plot_writes_a_png(tmp_path):
+    r = run(speed=15.0)
+    path = tmp_path / "impact.png"
+    r.plot(path)
+    assert path.stat().st_size > 10_000

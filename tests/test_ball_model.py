@@ -1,0 +1,76 @@
+"""The ball as built: masses, enclosed volume, inflation, variants, temperature."""
+
+import math
+
+import numpy as np
+import pytest
+
+from tennis import _core
+from tennis.build.ball import build_ball, compile_ball
+from tennis.build.temperature import modulus_factors
+from tennis.presets.ball import PRINCE_TOUR
+from tennis.spec import BallSpec
+
+
+@pytest.mark.parametrize("mesh", ["coarse", "default", "fine"])
+def test_core_and_ball_masses_match_the_preset(mesh):
+    model, m, inputs = compile_ball(BallSpec(mesh=mesh))
+    mass = model.node_mass
+    core_nodes = np.unique(m.hex_nodes[m.hex_is_core])
+    felt_only = np.setdiff1d(np.arange(len(mass)), core_nodes)
+    assert model.node_mass.sum() == pytest.approx(0.0592 + 0.0002, rel=0.005)
+    vol = model.hex_volume
+    core_mass = float((vol[m.hex_is_core] * inputs["parts"][0]["density"]).sum())
+    assert core_mass == pytest.approx(0.0427, rel=0.005)
+    assert felt_only.size > 0
+
+
+def test_enclosed_volume_of_the_cavity_is_the_sphere():
+    model, _, _ = compile_ball(BallSpec(mesh="fine"))
+    r = PRINCE_TOUR["core_inner_diameter"] / 2
+    assert model.gas_volume_unloaded == pytest.approx(4 / 3 * math.pi * r ** 3, rel=0.01)
+
+
+def test_inflation_reports_diameter_and_pressure_and_is_cached(tmp_path, monkeypatch):
+    monkeypatch.setenv("TENNIS_CACHE_DIR", str(tmp_path))
+    first = build_ball(BallSpec(mesh="coarse"))
+    again = build_ball(BallSpec(mesh="coarse"))
+    assert not first.relax["cached"] and again.relax["cached"]
+    np.testing.assert_array_equal(first.node_x, again.node_x)
+    assert 65.5e-3 < first.inflated_diameter < 67.5e-3
+    assert 60e3 < first.inflated_gauge_pressure < 90e3
+    assert list((tmp_path / "inflated").glob("*.npz"))
+
+
+def test_variants_differ_as_they_should():
+    press = build_ball(BallSpec(mesh="coarse"))
+    punct = build_ball(BallSpec(mesh="coarse", variant="punctured-ball"))
+    core = build_ball(BallSpec(mesh="coarse", variant="pressurised-core"))
+    assert punct.inflated_gauge_pressure == pytest.approx(0.0, abs=1.0)
+    assert punct.inflated_diameter < press.inflated_diameter
+    assert core.inflated_diameter < press.inflated_diameter - 5e-3
+    assert core.model.node_mass.sum() == pytest.approx(0.0427, rel=0.005)
+
+
+def test_temperature_factors_interpolate_the_reference_table():
+    table = PRINCE_TOUR["temperature_factors"]
+    assert modulus_factors(10.0, table) == pytest.approx((1.10, 1.75))
+    assert modulus_factors(22.0, table) == pytest.approx((1.0, 1.0))
+    assert modulus_factors(40.0, table) == pytest.approx((0.90, 0.80))
+    s, p = modulus_factors(31.0, table)
+    assert 0.9 < s < 1.0 and 0.8 < p < 1.0
+
+
+def test_hot_ball_has_more_gas_pressure():
+    cold = build_ball(BallSpec(mesh="coarse", temperature=10.0))
+    hot = build_ball(BallSpec(mesh="coarse", temperature=40.0))
+    assert hot.inflated_gauge_pressure > cold.inflated_gauge_pressure
+    assert hot.inflated_diameter > cold.inflated_diameter
+
+
+def test_bad_model_arrays_get_a_clear_error():
+    with pytest.raises(ValueError, match="hex_nodes"):
+        _core.Model(node_x=np.zeros((3, 3)), hex_nodes=np.zeros((1, 8), dtype=np.uint32) + 7,
+                    hex_part=np.zeros(1, dtype=np.uint32),
+                    parts=[{"name": "p", "material": "foam", "density": 1.0, "foam_modulus": 1e6,
+                            "foam_densification": 0.8, "foam_hysteresis": 0.5, "foam_shape": 2.0}])

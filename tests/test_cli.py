@@ -1,0 +1,58 @@
+"""The tennis command: JSON keys, sweeps, ITF test and clear errors with exit code 2."""
+
+import json
+import subprocess
+import sys
+
+import pytest
+
+from tennis.cli import main
+
+JSON_KEYS = {"rebound_speed", "cor", "tangential_cor", "rebound_angle_deg", "rebound_spin", "contact_time_ms",
+             "peak_force_n", "max_deformation_mm", "energy_error", "hourglass_ratio", "steps", "wall_time_s", "inbound"}
+
+
+def test_ball_surface_json_has_every_key(capsys):
+    assert main(["ball-surface", "--speed", "15", "--angle", "20", "--spin", "-100", "--mesh", "coarse", "--json"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    assert JSON_KEYS <= set(out)
+    assert out["inbound"] == {"speed": 15.0, "angle_deg": 20.0, "spin": -100.0}
+
+
+def test_sweep_prints_one_object_per_speed(capsys):
+    assert main(["ball-surface", "--sweep", "10:20:5", "--mesh", "coarse", "--json"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    assert [o["inbound"]["speed"] for o in out] == [10.0, 15.0, 20.0]
+    assert out[0]["cor"] > out[-1]["cor"]
+
+
+@pytest.mark.parametrize("args,words", [
+    (["--speed", "0"], ["speed", "m/s"]),
+    (["--speed", "90"], ["speed", "(0, 80]", "m/s"]),
+    (["--angle", "85"], ["angle", "deg"]),
+    (["--spin", "2000"], ["spin", "rad/s"]),
+    (["--temperature", "60"], ["temperature", "degC"]),
+    (["--variant", "square"], ["variant"]),
+    (["--surface", "grass"], ["surface"]),
+    (["--mesh", "ultra"], ["mesh"]),
+    (["--sweep", "5-30"], ["sweep", "START:STOP:STEP"]),
+])
+def test_bad_input_exits_2_with_one_line(args, words):
+    p = subprocess.run([sys.executable, "-m", "tennis.cli", "ball-surface", *args], capture_output=True, text=True)
+    assert p.returncode == 2
+    err = p.stderr.strip()
+    assert "\n" not in err and "Traceback" not in err
+    assert all(w in err for w in words), err
+
+
+def test_itf_drop_test_reports_pass_or_fail(capsys):
+    assert main(["itf", "ball", "--mesh", "coarse", "--json"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    assert out["drop_height_m"] == 2.54 and isinstance(out["pass"], bool)
+    assert out["allowed_m"] == [1.35, 1.47]
+    assert 0.5 < out["rebound_height_m"] < 2.54
+
+
+def test_console_script_is_installed():
+    p = subprocess.run(["tennis", "--help"], capture_output=True, text=True)
+    assert p.returncode == 0 and "ball-surface" in p.stdout

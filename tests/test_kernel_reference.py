@@ -1,0 +1,67 @@
+"""The Rust hex8 kernel against a slow NumPy reference: 2x2x2-Gauss mean gradient,
+F = sum x (x) B, Ogden principal Kirchhoff stress, P = tau F^-T, f = -V0 P B, plus
+Flanagan-Belytschko stiffness hourglass forces."""
+
+import numpy as np
+
+from tennis import _core
+
+CORNERS = np.array([[-1, -1, -1], [1, -1, -1], [1, 1, -1], [-1, 1, -1],
+                    [-1, -1, 1], [1, -1, 1], [1, 1, 1], [-1, 1, 1]], dtype=float)
+HG = np.array([[1, 1, -1, -1, -1, -1, 1, 1], [1, -1, -1, 1, -1, 1, 1, -1],
+               [1, -1, 1, -1, 1, -1, 1, -1], [-1, 1, -1, 1, 1, -1, 1, -1]], dtype=float)
+PART = {"name": "rubber", "material": "rubber", "density": 1250.0, "ogden_mu": [-0.01487e6, 1.552e6, 2.149e6],
+        "ogden_alpha": [-7.424, -1.664, 3.280], "bulk_modulus": 113.7e6, "hourglass_coef": 0.1}
+
+
+def dn_natural(p):
+    c = CORNERS
+    return 0.125 * np.stack([
+        c[:, 0] * (1 + c[:, 1] * p[1]) * (1 + c[:, 2] * p[2]),
+        c[:, 1] * (1 + c[:, 0] * p[0]) * (1 + c[:, 2] * p[2]),
+        c[:, 2] * (1 + c[:, 0] * p[0]) * (1 + c[:, 1] * p[1]),
+    ], axis=1)
+
+
+def reference_forces(x0, x, part):
+    g = 1 / np.sqrt(3)
+    vol, grad = 0.0, np.zeros((8, 3))
+    for p in np.array(np.meshgrid([-g, g], [-g, g], [-g, g])).reshape(3, -1).T:
+        dn = dn_natural(p)
+        jac = x0.T @ dn
+        det = np.linalg.det(jac)
+        grad += (dn @ np.linalg.inv(jac)) * det
+        vol += det
+    grad /= vol
+    f_def = x.T @ grad
+    j = np.linalg.det(f_def)
+    lam2, n = np.linalg.eigh(f_def @ f_def.T)
+    lam = np.sqrt(lam2)
+    bar = lam * j ** (-1 / 3)
+    tau_p = np.full(3, part["bulk_modulus"] * j * (j - 1))
+    energy = 0.5 * part["bulk_modulus"] * (j - 1) ** 2
+    for mu, a in zip(part["ogden_mu"], part["ogden_alpha"]):
+        tau_p += mu * (bar ** a - np.mean(bar ** a))
+        energy += mu / a * (np.sum(bar ** a) - 3)
+    tau = n @ np.diag(tau_p) @ n.T
+    piola = tau @ np.linalg.inv(f_def).T
+    forces = -vol * grad @ piola.T
+    gamma = 0.125 * (HG - (HG @ x0) @ grad.T)
+    shear = 0.5 * sum(m * a for m, a in zip(part["ogden_mu"], part["ogden_alpha"]))
+    k = part["hourglass_coef"] * shear * vol * np.sum(grad ** 2)
+    q = gamma @ x
+    forces -= k * gamma.T @ q
+    return forces, energy * vol, 0.5 * k * np.sum(q ** 2)
+
+
+def test_rust_kernel_matches_the_numpy_reference():
+    rng = np.random.default_rng(7)
+    for _ in range(20):
+        x0 = CORNERS * 1e-3 * rng.uniform(0.8, 1.6, size=3) + rng.normal(0, 1.5e-4, size=(8, 3))
+        x = x0 @ (np.eye(3) + rng.normal(0, 0.12, size=(3, 3))).T + rng.normal(0, 1e-4, size=(8, 3))
+        f_rust, w_rust, hg_rust = _core.hex_kernel_forces(x0, x, PART)
+        f_ref, w_ref, hg_ref = reference_forces(x0, x, PART)
+        scale = np.abs(f_ref).max()
+        np.testing.assert_allclose(f_rust, f_ref, atol=1e-9 * scale, rtol=1e-7)
+        assert abs(w_rust - w_ref) <= 1e-8 * abs(w_ref) + 1e-15
+        assert abs(hg_rust - hg_ref) <= 1e-8 * abs(hg_ref) + 1e-18

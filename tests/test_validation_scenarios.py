@@ -1,0 +1,42 @@
+"""Every ball validation scenario runs (coarse mesh) and reports its error."""
+
+import pytest
+
+from validation.run import report, run_all
+
+
+@pytest.fixture(scope="module")
+def results():
+    return run_all(mesh="coarse", speeds=[5.0, 15.0, 30.0], progress=lambda m: None)
+
+
+def test_every_variant_and_temperature_is_reported(results):
+    assert set(results["ball_rigid"]) == {"pressurised-ball", "punctured-ball", "pressurised-core", "punctured-core"}
+    assert set(results["ball_temperature"]) == {"10", "22", "40"}
+    assert results["ball_rigid_rmse"] is not None and results["ball_rigid_rmse"] < 1.5
+    text = report(results)
+    assert "RMSE" in text and "punctured-core" in text
+
+
+def test_cor_falls_with_speed_for_every_variant(results):
+    for variant, d in results["ball_rigid"].items():
+        cor = [r["cor"] for r in d["rows"]]
+        assert cor[0] > cor[-1], (variant, cor)
+
+
+def test_pressure_raises_the_rebound(results):
+    press = results["ball_rigid"]["pressurised-ball"]["rows"]
+    punct = results["ball_rigid"]["punctured-ball"]["rows"]
+    assert all(a["cor"] > b["cor"] for a, b in zip(press, punct))
+
+
+def test_hot_ball_is_larger(results):
+    cold, hot = results["ball_temperature"]["10"]["rows"][0], results["ball_temperature"]["40"]["rows"][0]
+    assert hot["inflated_diameter_mm"] > cold["inflated_diameter_mm"]
+
+
+@pytest.mark.xfail(strict=True, reason="the model's COR falls slightly with temperature (0.691 at 10 degC, 0.685 at "
+                   "40 degC, 15 m/s coarse); the reference observed it rising")
+def test_cor_rises_with_temperature_as_the_reference_observed(results):
+    cold, hot = results["ball_temperature"]["10"]["rows"][0], results["ball_temperature"]["40"]["rows"][0]
+    assert hot["cor"] > cold["cor"]

@@ -1,0 +1,1 @@
+"""Validation scenarios of the reference thesis (../shared/reference/thesis.toml)."""

@@ -1,0 +1,150 @@
+"""Run every ball validation scenario of the reference thesis and write a report.
+
+Scenarios (``[scenario.*]`` of ../shared/reference/thesis.toml; the inbound
+conditions are copied below so an installed checkout works without it):
+
+- ``ball_rigid``: four variants x 5-30 m/s perpendicular on a rigid plate. The
+  pressurised ball is compared with ``[calibration.ball_rigid_rebound]`` (RMSE);
+  the other variants have no published figure and are reported.
+- ``ball_temperature``: 10 / 22 / 40 degC x 15-30 m/s; reported (COR and
+  contact time must rise with temperature, as the reference observed).
+
+Usage: ``python -m validation.run [--mesh default] [--out validation/out]``.
+Writes report.md, results.json (atomically) and PNG plots.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import os
+import sys
+import tempfile
+from pathlib import Path
+
+import numpy as np
+
+import tennis
+from tennis.calibrate import REBOUND_TARGET
+
+BALL_RIGID = {"inbound_speed": [5.0, 10.0, 15.0, 20.0, 25.0, 30.0],
+              "variants": ["pressurised-ball", "punctured-ball", "pressurised-core", "punctured-core"]}
+BALL_TEMPERATURE = {"temperature_c": [10.0, 22.0, 40.0], "inbound_speed": [15.0, 20.0, 25.0, 30.0]}
+KEYS = ("rebound_speed", "cor", "contact_time_ms", "max_deformation_mm", "peak_force_n", "energy_error",
+        "hourglass_ratio", "steps", "wall_time_s", "inflated_diameter_mm")
+
+
+def _run(**kw) -> dict:
+    s = tennis.run(tennis.spec_from_dict({**kw, "friction": 0.0})).summary
+    return {k: s[k] for k in KEYS}
+
+
+def run_all(mesh: str = "default", speeds=None, progress=print) -> dict:
+    speeds = speeds or BALL_RIGID["inbound_speed"]
+    out = {"mesh": mesh, "ball_rigid": {}, "ball_temperature": {}}
+    for variant in BALL_RIGID["variants"]:
+        rows = [_run(speed=v, variant=variant, mesh=mesh) for v in speeds]
+        out["ball_rigid"][variant] = {"inbound_speed": list(speeds), "rows": rows}
+        progress(f"ball_rigid {variant}: COR {[round(r['cor'], 3) for r in rows]}")
+    target = dict(zip(REBOUND_TARGET["inbound_speed"], REBOUND_TARGET["rebound_speed"]))
+    pairs = [(r["rebound_speed"], target[v]) for v, r in zip(speeds, out["ball_rigid"]["pressurised-ball"]["rows"])
+             if v in target]
+    out["ball_rigid_rmse"] = math.sqrt(np.mean([(a - b) ** 2 for a, b in pairs])) if pairs else None
+    out["ball_rigid_errors"] = [a - b for a, b in pairs]
+    t_speeds = [v for v in BALL_TEMPERATURE["inbound_speed"] if v in speeds] or BALL_TEMPERATURE["inbound_speed"][:1]
+    for t in BALL_TEMPERATURE["temperature_c"]:
+        rows = [_run(speed=v, temperature=t, mesh=mesh) for v in t_speeds]
+        out["ball_temperature"][f"{t:g}"] = {"inbound_speed": t_speeds, "rows": rows}
+        progress(f"ball_temperature {t:g} degC: COR {[round(r['cor'], 3) for r in rows]}")
+    return out
+
+
+def _atomic(path: Path, text: str) -> None:
+    fd, tmp = tempfile.mkstemp(dir=path.parent, suffix=".tmp")
+    with os.fdopen(fd, "w") as f:
+        f.write(text)
+    os.replace(tmp, path)
+
+
+def _plots(res: dict, out: Path) -> list[str]:
+    try:
+        import matplotlib
+
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+    except ImportError:
+        return []
+    names = []
+    fig, ax = plt.subplots(1, 3, figsize=(15, 4.2))
+    for variant, d in res["ball_rigid"].items():
+        v = d["inbound_speed"]
+        ax[0].plot(v, [r["cor"] for r in d["rows"]], "o-", label=variant)
+        ax[1].plot(v, [r["contact_time_ms"] for r in d["rows"]], "o-", label=variant)
+        ax[2].plot(v, [r["max_deformation_mm"] for r in d["rows"]], "o-", label=variant)
+    ax[0].plot(REBOUND_TARGET["inbound_speed"],
+               np.array(REBOUND_TARGET["rebound_speed"]) / np.array(REBOUND_TARGET["inbound_speed"]),
+               "k*", ms=10, label="reference model (pressurised ball)")
+    for a, y in zip(ax, ("COR [-]", "contact time [ms]", "max deformation [mm]")):
+        a.set(xlabel="inbound speed [m/s]", ylabel=y)
+    ax[0].legend(fontsize=8)
+    fig.suptitle(f"Ball on a rigid plate ({res['mesh']} mesh)")
+    fig.tight_layout()
+    fig.savefig(out / "ball_rigid.png", dpi=100)
+    names.append("ball_rigid.png")
+    plt.close(fig)
+    fig, ax = plt.subplots(1, 2, figsize=(10, 4.2))
+    for t, d in res["ball_temperature"].items():
+        ax[0].plot(d["inbound_speed"], [r["cor"] for r in d["rows"]], "o-", label=f"{t} degC")
+        ax[1].plot(d["inbound_speed"], [r["contact_time_ms"] for r in d["rows"]], "o-", label=f"{t} degC")
+    ax[0].set(xlabel="inbound speed [m/s]", ylabel="COR [-]")
+    ax[1].set(xlabel="inbound speed [m/s]", ylabel="contact time [ms]")
+    ax[0].legend()
+    fig.tight_layout()
+    fig.savefig(out / "ball_temperature.png", dpi=100)
+    names.append("ball_temperature.png")
+    plt.close(fig)
+    return names
+
+
+def report(res: dict) -> str:
+    lines = [f"# Validation report ({res['mesh']} mesh)", ""]
+    lines += ["## ball_rigid: perpendicular impacts on a rigid plate", ""]
+    if res["ball_rigid_rmse"] is not None:
+        lines += [f"Pressurised ball vs the reference model ([calibration.ball_rigid_rebound]): "
+                  f"rebound-speed RMSE **{res['ball_rigid_rmse']:.3f} m/s** (requirement <= 0.4 m/s; "
+                  f"the reference model matched its experiment to 0.39 m/s).", ""]
+    for variant, d in res["ball_rigid"].items():
+        lines += [f"### {variant}", "", "| v_in [m/s] | v_out [m/s] | COR | contact [ms] | max deformation [mm] | peak force [N] | energy error | hourglass/internal |",
+                  "|---|---|---|---|---|---|---|---|"]
+        for v, r in zip(d["inbound_speed"], d["rows"]):
+            lines.append(f"| {v:g} | {r['rebound_speed']:.2f} | {r['cor']:.3f} | {r['contact_time_ms']:.2f} | "
+                         f"{r['max_deformation_mm']:.1f} | {r['peak_force_n']:.0f} | {r['energy_error']:.2%} | {r['hourglass_ratio']:.2%} |")
+        lines.append("")
+    lines += ["## ball_temperature", "", "| T [degC] | v_in [m/s] | COR | contact [ms] | inflated diameter [mm] |", "|---|---|---|---|---|"]
+    for t, d in res["ball_temperature"].items():
+        for v, r in zip(d["inbound_speed"], d["rows"]):
+            lines.append(f"| {t} | {v:g} | {r['cor']:.3f} | {r['contact_time_ms']:.2f} | {r['inflated_diameter_mm']:.3f} |")
+    lines.append("")
+    return "\n".join(lines)
+
+
+def main(argv=None) -> int:
+    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    p.add_argument("--mesh", default="default", help="ball mesh: coarse, default, fine")
+    p.add_argument("--out", default="validation/out", help="output folder")
+    a = p.parse_args(argv)
+    out = Path(a.out)
+    out.mkdir(parents=True, exist_ok=True)
+    res = run_all(mesh=a.mesh)
+    _atomic(out / "results.json", json.dumps(res, indent=1))
+    text = report(res)
+    for name in _plots(res, out):
+        text += f"\n![{name}]({name})\n"
+    _atomic(out / "report.md", text)
+    print(f"rebound RMSE {res['ball_rigid_rmse']:.3f} m/s; report: {out / 'report.md'}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
