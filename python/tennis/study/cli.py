@@ -1,0 +1,242 @@
+"""The `tennis study` command: run, status, table, plot.
+
+    tennis study run STUDY.toml [--workers N] [--scheduler tcp://HOST:8786] [--out DIR]
+    tennis study status DIR
+    tennis study table DIR [--csv]
+    tennis study plot DIR [--y OUTPUT] [--x AXIS] [--by AXIS] [--at AXIS=VALUE] [--out FILE.png]
+
+`register(subparsers)` adds `study` to the main `tennis` parser (its handler is set as
+`func`, called with the parsed args, returning the exit status); `main(argv)` runs it
+alone (`python -m tennis.study.cli`). Contract: bad input prints one line
+"tennis study: error: ..." naming the field, value, range and unit, and exits 2, never
+a traceback; a finished study exits 0 even if some runs failed (see `status`).
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import sys
+import time
+from pathlib import Path
+
+from tennis.study.errors import StudyError
+
+EXIT_USAGE = 2
+EXIT_INTERRUPTED = 130
+
+
+def register(subparsers) -> argparse.ArgumentParser:
+    """Add the `study` subcommand to an argparse subparsers object; returns its parser."""
+    parser = subparsers.add_parser(
+        "study",
+        help="parametric studies: sweeps, Latin hypercubes, resume, Dask clusters",
+        description="Run parametric studies of many specs and read their results.",
+    )
+    _build(parser)
+    return parser
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Run `tennis study ...` with argv (without the leading 'study'); returns the exit status."""
+    parser = argparse.ArgumentParser(prog="tennis study", description="Run parametric studies of many specs.")
+    _build(parser)
+    args = parser.parse_args(argv)
+    return args.func(args)
+
+
+def _build(parser: argparse.ArgumentParser) -> None:
+    parser.set_defaults(func=lambda args: _usage(parser))
+    commands = parser.add_subparsers(dest="study_command", metavar="{run,status,table,plot}")
+
+    run = commands.add_parser("run", help="run or resume a study (skips finished runs)")
+    run.add_argument("study_file", metavar="STUDY.toml", help="the study file")
+    run.add_argument("--out", metavar="DIR",
+                     help="study folder (default: the study file's name without .toml, beside it)")
+    run.add_argument("--workers", type=int, metavar="N", help="local worker processes (default: one per core)")
+    run.add_argument("--scheduler", metavar="tcp://HOST:8786", help="address of a running Dask scheduler")
+    run.add_argument("--runner", choices=("dask", "serial"), help="dask (default) or serial (this process)")
+    run.add_argument("--retry-failed", action="store_true", help="run the failed runs again")
+    run.add_argument("--no-progress", action="store_true", help="no progress bar on stderr")
+    run.add_argument("--json", action="store_true", help="print the report as JSON")
+    run.set_defaults(func=_guarded(_run))
+
+    status = commands.add_parser("status", help="counts of done, failed and pending runs")
+    status.add_argument("folder", metavar="DIR", help="study folder")
+    status.add_argument("--json", action="store_true", help="print as JSON")
+    status.set_defaults(func=_guarded(_status))
+
+    table = commands.add_parser("table", help="one row per run: inputs and outputs")
+    table.add_argument("folder", metavar="DIR", help="study folder")
+    table.add_argument("--csv", action="store_true", help="CSV instead of aligned text")
+    table.add_argument("--all", action="store_true", help="also runs no longer in the study file")
+    table.add_argument("--json", action="store_true", help="print as JSON (columns and rows)")
+    table.set_defaults(func=_guarded(_table))
+
+    plot = commands.add_parser("plot", help="trend plot: an output against an axis, one line per value of another")
+    plot.add_argument("folder", metavar="DIR", help="study folder")
+    plot.add_argument("--y", metavar="OUTPUT", help="summary output on the vertical axis (default: the first)")
+    plot.add_argument("--x", metavar="AXIS", help="study axis on the horizontal axis (default: the first)")
+    plot.add_argument("--by", metavar="AXIS", help="one line per value of this axis (default: the second axis)")
+    plot.add_argument("--at", metavar="AXIS=VALUE", action="append", default=[],
+                      help="keep only runs with this axis value, in the axis's unit (repeatable)")
+    plot.add_argument("--out", metavar="FILE.png", help="image file (default: DIR/plots/Y-vs-X-by-BY.png)")
+    plot.add_argument("--json", action="store_true", help="print what was drawn as JSON")
+    plot.set_defaults(func=_guarded(_plot))
+
+
+def _guarded(command):
+    def handler(args) -> int:
+        try:
+            return command(args)
+        except StudyError as err:
+            print(f"tennis study: error: {err}", file=sys.stderr)
+            return EXIT_USAGE
+        except KeyboardInterrupt:
+            print("tennis study: interrupted; finished runs are in the catalog, `run` again resumes", file=sys.stderr)
+            return EXIT_INTERRUPTED
+        except BrokenPipeError:  # output piped into `head` and the like
+            os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+            return 0
+
+    return handler
+
+
+def _usage(parser: argparse.ArgumentParser) -> int:
+    parser.print_usage(sys.stderr)
+    print("tennis study: error: choose a command: run, status, table or plot", file=sys.stderr)
+    return EXIT_USAGE
+
+
+def _run(args) -> int:
+    from tennis.study.backend import backend_from_env
+    from tennis.study.engine import study_run
+    from tennis.study.spec import study_load
+
+    study = study_load(args.study_file)
+    out = args.out or str(Path(args.study_file).with_suffix(""))
+    if Path(out).resolve() == Path(args.study_file).resolve():
+        raise StudyError(f"--out {out}: the study folder cannot be the study file itself")
+    backend = backend_from_env()
+    runner = _runner(args, study.runner)
+    report = study_run(study, out, backend=backend, runner=runner, retry_failed=args.retry_failed,
+                       progress=not args.no_progress)
+    if args.json:
+        print(json.dumps(report.as_dict(), indent=2))
+    else:
+        print(
+            f"{report.total} runs in {report.folder}: {report.done} done, {report.failed} failed, "
+            f"{report.pending} pending; ran {report.ran} now in {report.wall_s:.1f} s ({report.runner}), "
+            f"skipped {report.skipped} finished"
+        )
+    return 0
+
+
+def _runner(args, study_runner: str | None):
+    from tennis.study.runner import DaskRunner, SerialRunner
+
+    choice = args.runner or ("dask" if args.workers or args.scheduler else study_runner) or "dask"
+    if choice == "serial":
+        if args.workers or args.scheduler:
+            raise StudyError("--runner serial runs in this process: drop --workers / --scheduler")
+        return SerialRunner()
+    if args.workers is None and args.scheduler is None and args.runner is None and not _has_distributed():
+        print("tennis study: dask.distributed is not installed (the 'study' extra): running serially", file=sys.stderr)
+        return SerialRunner()
+    return DaskRunner(workers=args.workers, scheduler=args.scheduler)
+
+
+def _has_distributed() -> bool:
+    import importlib.util
+
+    return importlib.util.find_spec("distributed") is not None
+
+
+def _status(args) -> int:
+    from tennis.study.catalog import Catalog
+    from tennis.study.folder import StudyFolder
+
+    folder = StudyFolder(args.folder).require()
+    with Catalog(folder.catalog_path) as catalog:
+        counts = catalog.status_counts()
+        records = catalog.runs()
+        name = catalog.meta_get("study_name") or ""
+    running = folder.is_running()
+    walls = [r.wall_s for r in records if r.wall_s is not None]
+    finished = [r.finished_at for r in records if r.finished_at is not None]
+    failures = [r for r in records if r.status == "failed"]
+    info = {
+        "folder": str(folder.root),
+        "name": name,
+        "total": len(records),
+        **counts,
+        "running": running,
+        "run_wall_s_mean": sum(walls) / len(walls) if walls else None,
+        "last_finished_at": max(finished) if finished else None,
+        "hosts": sorted({r.host for r in records if r.host}),
+        "failures": [{"run": r.run_index, "inputs": r.inputs, "error": r.error} for r in failures],
+    }
+    if args.json:
+        print(json.dumps(info, indent=2))
+        return 0
+    title = f"study {folder.root}" + (f" ({name})" if name else "")
+    print(f"{title}: {len(records)} runs: {counts['done']} done, {counts['failed']} failed, "
+          f"{counts['pending']} pending")
+    print(f"running: {running or 'no'}")
+    if walls:
+        last = time.strftime("%Y-%m-%d %H:%M:%S", time.localtime(max(finished)))
+        print(f"run time: mean {info['run_wall_s_mean']:.2f} s over {len(walls)} runs on "
+              f"{', '.join(info['hosts'])}; last finished {last}")
+    for r in failures[:10]:
+        inputs = ", ".join(f"{k}={v!r}" for k, v in r.inputs.items())
+        print(f"  failed run {r.run_index} ({inputs}): {r.error}")
+    if len(failures) > 10:
+        print(f"  ... and {len(failures) - 10} more failed runs (tennis study table {args.folder})")
+    return 0
+
+
+def _table(args) -> int:
+    from tennis.study.catalog import Catalog
+    from tennis.study.folder import StudyFolder
+    from tennis.study.table import table_csv, table_rows, table_text
+
+    folder = StudyFolder(args.folder).require()
+    with Catalog(folder.catalog_path) as catalog:
+        if args.json:
+            columns, rows = table_rows(catalog, active_only=not args.all)
+            print(json.dumps({"columns": columns, "rows": rows}))
+        elif args.csv:
+            sys.stdout.write(table_csv(catalog, active_only=not args.all))
+        else:
+            sys.stdout.write(table_text(catalog, active_only=not args.all))
+    return 0
+
+
+def _plot(args) -> int:
+    from tennis.study.catalog import Catalog
+    from tennis.study.folder import StudyFolder
+    from tennis.study.plot import plot_trend
+
+    folder = StudyFolder(args.folder).require()
+    at = {}
+    for item in args.at:
+        key, sep, value = item.partition("=")
+        if not sep or not key:
+            raise StudyError(f"--at {item!r}: expected AXIS=VALUE, e.g. --at angle=30.0 (deg)")
+        at[key] = _number_or_text(value)
+    with Catalog(folder.catalog_path) as catalog:
+        drawn = plot_trend(catalog, args.out or folder.plots_dir, y=args.y, x=args.x, by=args.by, at=at)
+    print(json.dumps(drawn) if args.json else f"wrote {drawn['path']} ({drawn['points']} runs)")
+    return 0
+
+
+def _number_or_text(text: str):
+    try:
+        return float(text)
+    except ValueError:
+        return text
+
+
+if __name__ == "__main__":
+    sys.exit(main())

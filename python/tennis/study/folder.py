@@ -1,0 +1,125 @@
+"""The study folder: where a study's catalog and run artifacts live.
+
+    DIR/study.toml          the study file as last run
+    DIR/catalog.sqlite      the catalog (SQLite, WAL mode): one row per run
+    DIR/runs/<hash16>/      one folder per run: summary.json, spec.json
+    DIR/table.csv           the table of every run, rewritten after each `run`
+    DIR/plots/              trend plots
+    DIR/run.lock            held (flock) by the process running the study
+
+Contract: every file is written atomically (temp file in the same folder, fsync,
+os.replace), so a killed process leaves either the old file or the new one, never
+half of one. The lock is released by the OS when its holder dies, even by SIGKILL.
+"""
+
+from __future__ import annotations
+
+import fcntl
+import json
+import os
+import tempfile
+from pathlib import Path
+
+from tennis.study.errors import StudyError
+
+CATALOG_NAME = "catalog.sqlite"
+
+
+class StudyFolder:
+    """Paths inside one study folder (root: the folder; it need not exist yet)."""
+
+    def __init__(self, root: str | Path):
+        self.root = Path(root)
+        self._lock_file = None
+
+    @property
+    def catalog_path(self) -> Path:
+        return self.root / CATALOG_NAME
+
+    @property
+    def study_path(self) -> Path:
+        return self.root / "study.toml"
+
+    @property
+    def table_path(self) -> Path:
+        return self.root / "table.csv"
+
+    @property
+    def plots_dir(self) -> Path:
+        return self.root / "plots"
+
+    def run_dir(self, spec_hash: str) -> Path:
+        return self.root / "runs" / spec_hash[:16]
+
+    def exists(self) -> bool:
+        return self.catalog_path.is_file()
+
+    def require(self) -> StudyFolder:
+        """self if it holds a catalog, else StudyError."""
+        if not self.exists():
+            raise StudyError(f"{self.root} is not a study folder (no {CATALOG_NAME}); run `tennis study run` first")
+        return self
+
+    def lock(self) -> None:
+        """Take the run lock, or StudyError if another process is running this study."""
+        self.root.mkdir(parents=True, exist_ok=True)
+        path = self.root / "run.lock"
+        handle = open(path, "a+", encoding="utf-8")
+        try:
+            fcntl.flock(handle, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except BlockingIOError:
+            handle.seek(0)
+            holder = handle.read().strip() or "another process"
+            handle.close()
+            raise StudyError(f"study folder {self.root} is being run by {holder}; wait for it or stop it") from None
+        handle.seek(0)
+        handle.truncate()
+        handle.write(f"pid {os.getpid()} on {os.uname().nodename}")
+        handle.flush()
+        self._lock_file = handle
+
+    def unlock(self) -> None:
+        if self._lock_file is not None:
+            self._lock_file.close()
+            self._lock_file = None
+
+    def temp_files_remove(self) -> None:
+        """Remove temp files that a killed process left (call while holding the lock)."""
+        for path in [*self.root.glob(".*.tmp"), *self.root.glob("runs/*/.*.tmp")]:
+            path.unlink(missing_ok=True)
+
+    def is_running(self) -> str | None:
+        """Who holds the run lock ("pid N on HOST"), or None if no study process is running."""
+        path = self.root / "run.lock"
+        if not path.exists():
+            return None
+        with open(path, "a+", encoding="utf-8") as handle:
+            try:
+                fcntl.flock(handle, fcntl.LOCK_SH | fcntl.LOCK_NB)
+            except BlockingIOError:
+                handle.seek(0)
+                return handle.read().strip() or "another process"
+            fcntl.flock(handle, fcntl.LOCK_UN)
+            return None
+
+
+def write_atomic(path: str | Path, text: str) -> None:
+    """Write text to path atomically: temp file beside it, fsync, os.replace."""
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
+    try:
+        with os.fdopen(fd, "w", encoding="utf-8") as handle:
+            handle.write(text)
+            handle.flush()
+            os.fsync(handle.fileno())
+        os.replace(tmp, path)
+    except BaseException:
+        if os.path.exists(tmp):
+            os.unlink(tmp)
+        raise
+
+
+def write_json_atomic(path: str | Path, data) -> None:
+    """write_atomic of data as indented JSON."""
+    write_atomic(path, json.dumps(data, indent=2, sort_keys=True) + "\n")

@@ -1,0 +1,211 @@
+"""Runners: where the runs of a study execute.
+
+Two runners share one small interface, `runner.execute(tasks, run_fn)`, an iterator
+of `RunOutcome`s in the order the runs finish:
+
+- `SerialRunner`: every run in this process, one after the other (tests, debugging).
+- `DaskRunner`: a dask.distributed cluster. By default a LocalCluster on 127.0.0.1 with
+  one single-threaded worker process per core, no dashboard, and RAYON_NUM_THREADS=1 in
+  the workers (the Rust core runs on one thread per worker: `tennis.run(spec, threads=1)`);
+  or an existing cluster given by its scheduler address ("tcp://HOST:8786").
+
+Contract: `run_task` never raises: a failing run (any exception, or a worker process that
+died) becomes an outcome with status "failed" and a one-line error, and the other runs
+go on. Outcomes carry the worker's host and timing; the study process alone writes the
+catalog, so workers need no shared file system.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import os
+import socket
+import time
+from collections.abc import Callable, Iterator, Sequence
+from dataclasses import dataclass
+
+from tennis.study.backend import json_clean
+from tennis.study.errors import StudyError
+
+CONNECT_TIMEOUT_S = 20.0
+"""How long to keep trying to reach a --scheduler [s] (it may still be starting)."""
+
+
+@dataclass(frozen=True)
+class RunTask:
+    """One run to execute: spec_hash (its key) and spec (the dict handed to run_fn)."""
+
+    spec_hash: str
+    spec: dict
+
+
+@dataclass(frozen=True)
+class RunOutcome:
+    """What one run returned. status "done" (summary set) or "failed" (error set).
+
+    started_at / finished_at: unix time [s] on the worker; wall_s: run time [s]; host: worker host.
+    """
+
+    spec_hash: str
+    status: str
+    summary: dict | None
+    error: str | None
+    started_at: float | None
+    finished_at: float | None
+    wall_s: float | None
+    host: str | None
+
+
+def run_task(task: RunTask, run_fn: Callable[[dict], dict]) -> RunOutcome:
+    """Execute one run on a worker; never raises (see the module docstring)."""
+    os.environ.setdefault("RAYON_NUM_THREADS", "1")
+    started_at = time.time()
+    t0 = time.perf_counter()
+    try:
+        summary = run_fn(task.spec)
+        if not isinstance(summary, dict):
+            raise TypeError(f"the run function returned {type(summary).__name__}, expected a summary dict")
+        summary, status, error = json_clean(summary), "done", None
+    except Exception as err:  # recorded, so the other runs go on
+        summary, status, error = None, "failed", error_line(err)
+    wall_s = time.perf_counter() - t0
+    return RunOutcome(
+        spec_hash=task.spec_hash,
+        status=status,
+        summary=summary,
+        error=error,
+        started_at=started_at,
+        finished_at=started_at + wall_s,
+        wall_s=wall_s,
+        host=socket.gethostname(),
+    )
+
+
+def error_line(err: BaseException) -> str:
+    """"Type: message" on one line."""
+    message = " | ".join(line.strip() for line in str(err).splitlines() if line.strip())
+    return f"{type(err).__name__}: {message}" if message else type(err).__name__
+
+
+def worker_count_default() -> int:
+    """One worker per core this process may use."""
+    try:
+        return len(os.sched_getaffinity(0))
+    except AttributeError:
+        return os.cpu_count() or 1
+
+
+class SerialRunner:
+    """Every run in this process, in order."""
+
+    description = "serial (this process)"
+
+    def __enter__(self) -> SerialRunner:
+        return self
+
+    def __exit__(self, *exc) -> None:
+        pass
+
+    def execute(self, tasks: Sequence[RunTask], run_fn: Callable[[dict], dict]) -> Iterator[RunOutcome]:
+        for task in tasks:
+            yield run_task(task, run_fn)
+
+
+class DaskRunner:
+    """Runs on a dask.distributed cluster.
+
+    workers: local worker processes (default: one per core); scheduler: address of an
+    existing cluster ("tcp://HOST:8786"), instead of a local one; client: an existing
+    dask.distributed Client (e.g. of a dask-jobqueue cluster), used and left open.
+    Enter it (`with DaskRunner(...) as runner:`) to keep one cluster over several
+    `execute` calls; otherwise each call starts and stops its own.
+    """
+
+    def __init__(self, *, workers: int | None = None, scheduler: str | None = None, client=None):
+        if sum(x is not None for x in (workers, scheduler, client)) > 1:
+            raise StudyError("give at most one of --workers (local cluster) and --scheduler (existing cluster)")
+        if workers is not None and workers < 1:
+            raise StudyError(f"--workers {workers}: expected a whole number of worker processes >= 1")
+        self.workers = workers
+        self.scheduler = scheduler
+        self._client = client
+        self._client_given = client is not None
+        self._owned = contextlib.ExitStack()
+
+    @property
+    def description(self) -> str:
+        if self.scheduler:
+            return f"dask cluster at {self.scheduler}"
+        if self._client_given:
+            return "dask cluster (given client)"
+        return f"dask local cluster, {self.workers or worker_count_default()} worker processes"
+
+    def __enter__(self) -> DaskRunner:
+        if self._client is None:
+            self._client = self._owned.enter_context(self._connect())
+        return self
+
+    def __exit__(self, *exc) -> None:
+        self._owned.close()
+        if not self._client_given:
+            self._client = None
+
+    def execute(self, tasks: Sequence[RunTask], run_fn: Callable[[dict], dict]) -> Iterator[RunOutcome]:
+        if not tasks:
+            return
+        if self._client is None:
+            with self:
+                yield from self._execute(tasks, run_fn)
+        else:
+            yield from self._execute(tasks, run_fn)
+
+    def _execute(self, tasks, run_fn):
+        from distributed import as_completed
+
+        client = self._client
+        # one graph update for all runs, so the scheduler queues them and hands each
+        # worker one run at a time
+        keys = [f"tennis-run-{task.spec_hash[:16]}-{os.urandom(4).hex()}" for task in tasks]
+        futures = dict(zip(client.map(run_task, tasks, [run_fn] * len(tasks), key=keys, pure=False), tasks))
+        try:
+            for future in as_completed(futures):
+                task = futures[future]
+                try:
+                    outcome = future.result()
+                except Exception as err:  # the worker died (KilledWorker) or similar
+                    outcome = RunOutcome(task.spec_hash, "failed", None, error_line(err), None, None, None, None)
+                future.release()
+                yield outcome
+        finally:
+            client.cancel([f for f in futures if not f.done()])
+
+    @contextlib.contextmanager
+    def _connect(self):
+        try:
+            from distributed import Client, LocalCluster
+        except ImportError:
+            raise StudyError(
+                "dask.distributed is not installed (the 'study' extra); install it or use --runner serial"
+            ) from None
+        if self.scheduler:
+            try:
+                client = Client(self.scheduler, timeout=f"{CONNECT_TIMEOUT_S}s")
+            except (OSError, TimeoutError) as err:
+                raise StudyError(f"--scheduler {self.scheduler}: cannot connect: {err}") from None
+            with client:
+                yield client
+            return
+        import dask
+
+        # one run at a time per worker: a run that crashes its worker takes no queued run with it
+        with dask.config.set({"distributed.scheduler.worker-saturation": 1.0}):
+            cluster = LocalCluster(
+                n_workers=self.workers or worker_count_default(),
+                threads_per_worker=1,
+                processes=True,
+                host="127.0.0.1",
+                dashboard_address=None,
+                env={"RAYON_NUM_THREADS": "1"},
+            )
+        with cluster, Client(cluster) as client:
+            yield client

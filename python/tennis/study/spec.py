@@ -1,0 +1,318 @@
+"""Study files: a base spec, parameter axes, and how the axes are combined into runs.
+
+A study file is TOML. Only `[base]` and `[axes]` are required:
+
+    [study]                                  # optional
+    name = "speed sweep"
+    outputs = ["rebound_speed", "cor"]       # summary keys kept in the catalog (default: all)
+    runner = "dask"                          # "dask" (default) or "serial" (one process)
+
+    [base]                                   # any field of the shot spec; kind picks the scene
+    kind = "ball-surface"                    # later also "racket"
+    mesh = "coarse"
+
+    [axes]                                   # every axis is a dotted spec key
+    speed = [10.0, 15.0, 20.0]               # explicit values
+    angle = { range = [0.0, 60.0, 10.0] }    # start, stop (inclusive), step
+    ball.prony_scale = { range = [0.8, 1.2] }    # lo, hi: a continuous interval, lhs only
+
+    [sample]                                 # optional; default method = "grid"
+    method = "lhs"                           # "grid": every combination; "zip": lists paired
+    count = 50                               # element-wise; "lhs": Latin hypercube of count
+    seed = 1                                 # points, reproducible from the seed
+
+Contract: `study_points` is deterministic (same file, same points in the same order);
+the study engine never interprets a spec field itself, so any field that
+`tennis.spec_from_dict` accepts can be an axis, for any scene kind.
+"""
+
+from __future__ import annotations
+
+import copy
+import math
+import random
+import tomllib
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+from tennis.study.errors import StudyError
+
+SAMPLE_METHODS = ("grid", "zip", "lhs")
+RUNNERS = ("dask", "serial")
+RUN_COUNT_MAX = 100_000
+"""Largest number of runs one study may expand to (a guard against typos in a range)."""
+LHS_DIGITS = 6
+"""Significant digits kept in Latin-hypercube values, so tables and spec hashes stay tidy."""
+_AXIS_KEYS = {"range", "values"}
+_TABLES = {"study", "base", "axes", "sample"}
+
+
+@dataclass(frozen=True)
+class Axis:
+    """One parameter axis.
+
+    key: dotted spec key, e.g. "speed" or "ball.prony_scale".
+    axis_values: discrete values in order (explicit list or expanded range); empty for an interval.
+    axis_bounds: (lo, hi) of a continuous interval, sampled only by method = "lhs".
+    """
+
+    key: str
+    axis_values: tuple = ()
+    axis_bounds: tuple[float, float] | None = None
+
+
+@dataclass(frozen=True)
+class Sample:
+    """How the axes are combined: method "grid" | "zip" | "lhs"; count and seed for lhs."""
+
+    method: str = "grid"
+    count: int | None = None
+    seed: int = 0
+
+
+@dataclass(frozen=True)
+class Study:
+    """A parsed study file. source: the TOML text it came from (copied into the study folder)."""
+
+    base: dict
+    axes: tuple[Axis, ...]
+    sample: Sample = field(default_factory=Sample)
+    outputs: tuple[str, ...] | None = None
+    name: str = ""
+    runner: str | None = None
+    source: str = ""
+
+    @property
+    def axis_keys(self) -> tuple[str, ...]:
+        return tuple(axis.key for axis in self.axes)
+
+
+def study_load(path: str | Path) -> Study:
+    """Parse a study TOML file; StudyError (one line) on any mistake."""
+    path = Path(path)
+    try:
+        text = path.read_text(encoding="utf-8")
+    except OSError as err:
+        raise StudyError(f"cannot read study file {path}: {err.strerror}") from None
+    return study_from_toml(text, origin=str(path))
+
+
+def study_from_toml(text: str, *, origin: str = "study file") -> Study:
+    """Parse study TOML text (see the module docstring for the format)."""
+    try:
+        data = tomllib.loads(text)
+    except tomllib.TOMLDecodeError as err:
+        raise StudyError(f"{origin}: not valid TOML: {err}") from None
+    return study_from_dict(data, source=text)
+
+
+def study_from_dict(data: dict, *, source: str = "") -> Study:
+    """Build a Study from the dict a TOML study file parses to."""
+    unknown = sorted(set(data) - _TABLES)
+    if unknown:
+        raise StudyError(
+            f"unknown key or table {unknown[0]!r} in study file; expected [study], [base], [axes], [sample]"
+        )
+    base = data.get("base")
+    if not isinstance(base, dict) or "kind" not in base:
+        raise StudyError('[base] needs kind = "ball-surface" (the scene; later also "racket")')
+    axes_table = data.get("axes")
+    if not isinstance(axes_table, dict) or not axes_table:
+        raise StudyError("[axes] needs at least one axis, e.g. speed = [10.0, 20.0] (m/s)")
+    axes = tuple(_axes_parse(axes_table, prefix=""))
+    sample = _sample_parse(data.get("sample", {}))
+    meta = data.get("study", {})
+    if not isinstance(meta, dict):
+        raise StudyError("[study] must be a table")
+    unknown = sorted(set(meta) - {"name", "outputs", "runner"})
+    if unknown:
+        raise StudyError(f"[study] has unknown key {unknown[0]!r}; known: name, outputs, runner")
+    outputs = meta.get("outputs")
+    if outputs is not None:
+        if not isinstance(outputs, list) or not all(isinstance(o, str) for o in outputs):
+            raise StudyError(f"[study] outputs = {outputs!r}: expected a list of summary keys")
+        outputs = tuple(outputs)
+    runner = meta.get("runner")
+    if runner is not None and runner not in RUNNERS:
+        raise StudyError(f"[study] runner = {runner!r}: expected one of {', '.join(RUNNERS)}")
+    study = Study(
+        base=copy.deepcopy(base),
+        axes=axes,
+        sample=sample,
+        outputs=outputs,
+        name=str(meta.get("name", "")),
+        runner=runner,
+        source=source,
+    )
+    _check_combination(study)
+    return study
+
+
+def study_points(study: Study) -> list[dict[str, Any]]:
+    """Every run of the study as {axis key: value}, in a deterministic order."""
+    method = study.sample.method
+    if method == "grid":
+        points = [{}]
+        for axis in study.axes:
+            points = [{**p, axis.key: v} for p in points for v in axis.axis_values]
+        return points
+    if method == "zip":
+        length = len(study.axes[0].axis_values)
+        return [{a.key: a.axis_values[i] for a in study.axes} for i in range(length)]
+    return _lhs_points(study.axes, study.sample.count, study.sample.seed)
+
+
+def spec_dict_at(base: dict, point: dict[str, Any]) -> dict:
+    """The spec dict of one run: a deep copy of base with each dotted axis key set."""
+    spec = copy.deepcopy(base)
+    for key, value in point.items():
+        spec_set(spec, key, value)
+    return spec
+
+
+def spec_set(spec: dict, key: str, value: Any) -> None:
+    """Set a dotted key ("ball.prony_scale") in a nested spec dict, creating tables."""
+    parts = key.split(".")
+    node = spec
+    for part in parts[:-1]:
+        child = node.get(part)
+        if not isinstance(child, dict):
+            child = {}
+            node[part] = child
+        node = child
+    node[parts[-1]] = value
+
+
+def _axes_parse(table: dict, *, prefix: str):
+    for name, item in table.items():
+        key = f"{prefix}{name}"
+        if isinstance(item, dict) and not (set(item) & _AXIS_KEYS):
+            if not item:
+                raise StudyError(f"axis table {key!r} is empty")
+            yield from _axes_parse(item, prefix=f"{key}.")
+        else:
+            yield _axis_parse(key, item)
+
+
+def _axis_parse(key: str, item: Any) -> Axis:
+    if isinstance(item, list):
+        return _axis_list(key, item)
+    if isinstance(item, dict):
+        unknown = sorted(set(item) - _AXIS_KEYS)
+        if unknown or len(item) != 1:
+            raise StudyError(
+                f"axis {key!r}: give exactly one of values = [...] or range = [start, stop, step], got {item!r}"
+            )
+        if "values" in item:
+            return _axis_list(key, item["values"])
+        return _axis_range(key, item["range"])
+    raise StudyError(
+        f"axis {key!r} = {item!r}: give a list of values or {{ range = [start, stop, step] }}"
+    )
+
+
+def _axis_list(key: str, values: Any) -> Axis:
+    if not isinstance(values, list) or not values:
+        raise StudyError(f"axis {key!r}: values must be a non-empty list, got {values!r}")
+    for v in values:
+        if isinstance(v, (dict, list)):
+            raise StudyError(f"axis {key!r}: value {v!r} must be a number, string or boolean")
+    return Axis(key=key, axis_values=tuple(values))
+
+
+def _axis_range(key: str, bounds: Any) -> Axis:
+    if (
+        not isinstance(bounds, list)
+        or len(bounds) not in (2, 3)
+        or not all(_is_number(b) for b in bounds)
+    ):
+        raise StudyError(
+            f"axis {key!r}: range = {bounds!r}: expected [start, stop, step] (grid) or [lo, hi] (lhs), numbers"
+        )
+    if len(bounds) == 2:
+        lo, hi = bounds
+        if not lo < hi:
+            raise StudyError(f"axis {key!r}: range = {bounds!r}: expected lo < hi")
+        return Axis(key=key, axis_bounds=(float(lo), float(hi)))
+    start, stop, step = bounds
+    if step == 0 or (stop - start) * step < 0:
+        raise StudyError(
+            f"axis {key!r}: range = {bounds!r}: step {step!r} must be non-zero and go from "
+            f"start {start!r} towards stop {stop!r}"
+        )
+    count = math.floor((stop - start) / step + 1e-9) + 1
+    if count > RUN_COUNT_MAX:
+        raise StudyError(f"axis {key!r}: range = {bounds!r} gives {count} values; at most {RUN_COUNT_MAX}")
+    ints = all(isinstance(b, int) for b in bounds)
+    values = tuple(start + i * step if ints else _tidy(start + i * step, 12) for i in range(count))
+    return Axis(key=key, axis_values=values)
+
+
+def _sample_parse(table: Any) -> Sample:
+    if not isinstance(table, dict):
+        raise StudyError("[sample] must be a table, e.g. method = \"lhs\", count = 50, seed = 1")
+    unknown = sorted(set(table) - {"method", "count", "seed"})
+    if unknown:
+        raise StudyError(f"[sample] has unknown key {unknown[0]!r}; known: method, count, seed")
+    method = table.get("method", "grid")
+    if method not in SAMPLE_METHODS:
+        raise StudyError(f"[sample] method = {method!r}: expected one of {', '.join(SAMPLE_METHODS)}")
+    count = table.get("count")
+    seed = table.get("seed", 0)
+    if method == "lhs":
+        if not isinstance(count, int) or isinstance(count, bool) or not 1 <= count <= RUN_COUNT_MAX:
+            raise StudyError(f"[sample] count = {count!r}: lhs needs a whole number of runs in [1, {RUN_COUNT_MAX}]")
+        if not isinstance(seed, int) or isinstance(seed, bool):
+            raise StudyError(f"[sample] seed = {seed!r}: expected a whole number")
+    elif count is not None:
+        raise StudyError(f"[sample] count = {count!r}: only method = \"lhs\" takes a count")
+    return Sample(method=method, count=count, seed=seed)
+
+
+def _check_combination(study: Study) -> None:
+    method = study.sample.method
+    for axis in study.axes:
+        if axis.axis_bounds is not None and method != "lhs":
+            raise StudyError(
+                f"axis {axis.key!r}: range = [{axis.axis_bounds[0]}, {axis.axis_bounds[1]}] has no step; "
+                f"give [start, stop, step] for method = {method!r}, or use [sample] method = \"lhs\""
+            )
+    if method == "zip":
+        lengths = {a.key: len(a.axis_values) for a in study.axes}
+        if len(set(lengths.values())) > 1:
+            raise StudyError(f"method = \"zip\" pairs values element-wise; axis lengths differ: {lengths}")
+    if method == "grid":
+        count = math.prod(len(a.axis_values) for a in study.axes)
+        if count > RUN_COUNT_MAX:
+            raise StudyError(f"the grid has {count} runs; at most {RUN_COUNT_MAX} (use [sample] method = \"lhs\")")
+
+
+def _lhs_points(axes: tuple[Axis, ...], count: int, seed: int) -> list[dict[str, Any]]:
+    """Latin hypercube: each axis cut into count strata, each stratum used once.
+
+    A continuous axis takes a uniform value inside its stratum; a discrete axis takes
+    the value its stratum falls on (so lists and stepped ranges can be mixed in).
+    Pure Python `random.Random(seed)`, so points do not change with library versions.
+    """
+    rng = random.Random(seed)
+    columns = []
+    for axis in axes:
+        strata = list(range(count))
+        rng.shuffle(strata)
+        u = [(s + rng.random()) / count for s in strata]
+        if axis.axis_bounds is not None:
+            lo, hi = axis.axis_bounds
+            columns.append([_tidy(lo + ui * (hi - lo), LHS_DIGITS) for ui in u])
+        else:
+            n = len(axis.axis_values)
+            columns.append([axis.axis_values[min(int(ui * n), n - 1)] for ui in u])
+    return [{a.key: col[i] for a, col in zip(axes, columns)} for i in range(count)]
+
+
+def _tidy(x: float, digits: int) -> float:
+    return float(f"{x:.{digits}g}")
+
+
+def _is_number(x: Any) -> bool:
+    return isinstance(x, (int, float)) and not isinstance(x, bool)

@@ -1,0 +1,89 @@
+"""Tables of a study: one row per run, axis inputs then kept outputs, as CSV or text.
+
+Columns: run (index in the study), status, every axis key (the study's inputs), every
+kept output (summary key, in first-seen order; a nested table of the summary becomes
+dotted columns, e.g. inbound.speed), wall_s [s], host, error. Values are the
+catalog's own numbers; CSV keeps them at full precision, the text table shows 6
+significant digits.
+"""
+
+from __future__ import annotations
+
+import csv
+import io
+import json
+
+from tennis.study.catalog import Catalog, RunRecord
+
+TAIL_COLUMNS = ("wall_s", "host", "error")
+
+
+def table_columns(catalog: Catalog, records: list[RunRecord]) -> tuple[list[str], list[str]]:
+    """(axis keys, output keys) of the table, in study order."""
+    axes_meta = catalog.meta_get("axes")
+    axes = json.loads(axes_meta) if axes_meta else []
+    for record in records:
+        axes += [k for k in record.inputs if k not in axes]
+    outputs_meta = catalog.meta_get("outputs")
+    outputs = json.loads(outputs_meta) if outputs_meta else None
+    if not outputs:
+        outputs = []
+        for record in records:
+            outputs += [k for k in outputs_flat(record.outputs) if k not in outputs]
+    return axes, outputs
+
+
+def outputs_flat(outputs: dict | None, prefix: str = "") -> dict:
+    """The outputs with nested tables flattened into dotted keys ({"inbound": {"speed": 1}} -> inbound.speed)."""
+    flat = {}
+    for key, value in (outputs or {}).items():
+        if isinstance(value, dict):
+            flat.update(outputs_flat(value, f"{prefix}{key}."))
+        else:
+            flat[f"{prefix}{key}"] = value
+    return flat
+
+
+def table_rows(catalog: Catalog, *, active_only: bool = True) -> tuple[list[str], list[list]]:
+    """(column names, rows of values) for every run; None where a value is missing."""
+    records = catalog.runs(active_only=active_only)
+    axes, outputs = table_columns(catalog, records)
+    columns = ["run", "status", *axes, *outputs, *TAIL_COLUMNS]
+    rows = []
+    for r in records:
+        values = outputs_flat(r.outputs)
+        rows.append(
+            [r.run_index, r.status, *(r.inputs.get(k) for k in axes), *(values.get(k) for k in outputs),
+             None if r.wall_s is None else round(r.wall_s, 6), r.host, r.error]
+        )
+    return columns, rows
+
+
+def table_csv(catalog: Catalog, *, active_only: bool = True) -> str:
+    """The table as CSV text (header line first)."""
+    columns, rows = table_rows(catalog, active_only=active_only)
+    buffer = io.StringIO()
+    writer = csv.writer(buffer, lineterminator="\n")
+    writer.writerow(columns)
+    for row in rows:
+        writer.writerow(["" if v is None else v for v in row])
+    return buffer.getvalue()
+
+
+def table_text(catalog: Catalog, *, active_only: bool = True) -> str:
+    """The table aligned for a terminal (errors cut to 60 characters)."""
+    columns, rows = table_rows(catalog, active_only=active_only)
+    cells = [columns] + [[_cell(v) for v in row] for row in rows]
+    widths = [max(len(row[i]) for row in cells) for i in range(len(columns))]
+    lines = ["  ".join(c.rjust(w) if i < len(columns) - 1 else c for i, (c, w) in enumerate(zip(row, widths))).rstrip()
+             for row in cells]
+    return "\n".join(lines) + "\n"
+
+
+def _cell(value) -> str:
+    if value is None:
+        return ""
+    if isinstance(value, float):
+        return f"{value:.6g}"
+    text = str(value)
+    return text if len(text) <= 60 else text[:57] + "..."
