@@ -54,5 +54,8 @@ def test_itf_drop_test_reports_pass_or_fail(capsys):
 
 
 def test_console_script_is_installed():
-    p = subprocess.run(["tennis", "--help"], capture_output=True, text=True)
+    import pathlib
+
+    exe = pathlib.Path(sys.executable).parent / "tennis"
+    p = subprocess.run([str(exe), "--help"], capture_output=True, text=True)
     assert p.returncode == 0 and "ball-surface" in p.stdout
