@@ -32,10 +32,6 @@ const HOURGLASS_BASE: [[f64; 8]; 4] = [
     [-1.0, 1.0, -1.0, 1.0, 1.0, -1.0, 1.0, -1.0],
 ];
 
-/// The six faces as node quadruples, outward normal by the right-hand rule.
-pub const HEX_FACES: [[usize; 4]; 6] =
-    [[0, 3, 2, 1], [4, 5, 6, 7], [0, 1, 5, 4], [1, 2, 6, 5], [2, 3, 7, 6], [3, 0, 4, 7]];
-
 /// What one hexahedron keeps of its reference configuration.
 #[derive(Debug, Clone, PartialEq)]
 pub struct HexReference {
@@ -146,18 +142,6 @@ impl HexReference {
         }
         0.5 * k * q.iter().map(|v| v.norm_squared()).sum::<f64>()
     }
-}
-
-/// Characteristic length [m] of the current shape: volume over the largest face
-/// area, the LS-DYNA solid-element definition.
-pub fn characteristic_length(x: &[Vec3; 8], volume: f64) -> f64 {
-    let mut area_max: f64 = 0.0;
-    for face in &HEX_FACES {
-        let d1 = x[face[2]] - x[face[0]];
-        let d2 = x[face[3]] - x[face[1]];
-        area_max = area_max.max(0.5 * d1.cross(&d2).norm());
-    }
-    volume / area_max
 }
 
 #[cfg(test)]

@@ -120,13 +120,12 @@ pub fn run(model: &Model, state: &mut State, opts: &RunOptions) -> Result<RunOut
         state.plane = Some(PlaneState::new(plane, &model.node_mass, dt_first));
         totals = evaluate(model, state, &mut buffers, &mut forces, &dx, solid0).expect("same state as above");
     }
-    let acc = Accounts {
+    let mut acc = Accounts {
         work_solid: 0.0,
         gas_start: model.gas.as_ref().map_or(0.0, |g| g.potential(totals.gas_volume)),
         hourglass_start: totals.hourglass_energy,
         strain_start: totals.strain_energy,
     };
-    let mut acc = acc;
     update_energy(model, state, &totals, &acc, 0.0);
     let energy0 = state.energy.total().abs().max(1e-12);
     let total0 = state.energy.total();
