@@ -1,6 +1,7 @@
 """The Rust hex8 kernel against a slow NumPy reference: 2x2x2-Gauss mean gradient,
 F = sum x (x) B, Ogden principal Kirchhoff stress, P = tau F^-T, f = -V0 P B, plus
-Flanagan-Belytschko stiffness hourglass forces."""
+assumed-strain hourglass forces in the element's current axes (first increment
+from a fresh history: Q = k q)."""
 
 import numpy as np
 
@@ -8,10 +9,12 @@ from tennis import _core
 
 CORNERS = np.array([[-1, -1, -1], [1, -1, -1], [1, 1, -1], [-1, 1, -1],
                     [-1, -1, 1], [1, -1, 1], [1, 1, 1], [-1, 1, 1]], dtype=float)
+#: natural coordinates each hourglass base vector multiplies (eta zeta, xi zeta, xi eta, xi eta zeta)
+HG_AXES = [(1, 2), (0, 2), (0, 1), (0, 1, 2)]
 HG = np.array([[1, 1, -1, -1, -1, -1, 1, 1], [1, -1, -1, 1, -1, 1, 1, -1],
                [1, -1, 1, -1, 1, -1, 1, -1], [-1, 1, -1, 1, 1, -1, 1, -1]], dtype=float)
 PART = {"name": "rubber", "material": "rubber", "density": 1250.0, "ogden_mu": [-0.01487e6, 1.552e6, 2.149e6],
-        "ogden_alpha": [-7.424, -1.664, 3.280], "bulk_modulus": 113.7e6, "hourglass_coef": 0.1}
+        "ogden_alpha": [-7.424, -1.664, 3.280], "bulk_modulus": 113.7e6, "hourglass_coef": 1.0}
 
 
 def dn_natural(p):
@@ -48,10 +51,29 @@ def reference_forces(x0, x, part):
     forces = -vol * grad @ piola.T
     gamma = 0.125 * (HG - (HG @ x0) @ grad.T)
     shear = 0.5 * sum(m * a for m, a in zip(part["ogden_mu"], part["ogden_alpha"]))
-    k = part["hourglass_coef"] * shear * vol * np.sum(grad ** 2)
+    young = 3 * shear
+    length = np.linalg.norm(0.125 * CORNERS.T @ x0, axis=1)  # reference half-lengths
+    h = 0.125 * CORNERS.T @ x
+    e0 = h[0] / np.linalg.norm(h[0])
+    e1 = h[1] - e0 * (e0 @ h[1])
+    e1 /= np.linalg.norm(e1)
+    axes = np.array([e0, e1, np.cross(e0, e1)])
     q = gamma @ x
-    forces -= k * gamma.T @ q
-    return forces, energy * vol, 0.5 * k * np.sum(q ** 2)
+    hg_energy = 0.0
+    for m, natural in enumerate(HG_AXES):
+        mean_square = 1 / 9 if len(natural) == 3 else 1 / 3
+        force_mode = np.zeros(3)
+        for i in range(3):
+            if i in natural:
+                k = young * vol * mean_square / length[i] ** 2
+            else:
+                k = shear * vol / (3 * max(length[j] for j in natural) ** 2)
+            k *= part["hourglass_coef"]
+            qi = axes[i] @ q[m]
+            force_mode += k * qi * axes[i]
+            hg_energy += 0.5 * k * qi ** 2
+        forces -= np.outer(gamma[m], force_mode)
+    return forces, energy * vol, hg_energy
 
 
 def test_rust_kernel_matches_the_numpy_reference():

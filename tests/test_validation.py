@@ -32,7 +32,6 @@ def test_rigid_plate_rebound_rmse_on_the_default_mesh():
 
 
 @pytest.mark.slow
-@pytest.mark.xfail(strict=True, reason="rebounds to 1.49 m, 0.02 m above the ITF band, with the committed calibration")
 def test_itf_drop_test_passes():
     r = drop_test(mesh="default")
     assert r["pass"], r

@@ -35,8 +35,7 @@ def test_hot_ball_is_larger(results):
     assert hot["inflated_diameter_mm"] > cold["inflated_diameter_mm"]
 
 
-@pytest.mark.xfail(strict=True, reason="the model's COR falls slightly with temperature (0.691 at 10 degC, 0.685 at "
-                   "40 degC, 15 m/s coarse); the reference observed it rising")
 def test_cor_rises_with_temperature_as_the_reference_observed(results):
     cold, hot = results["ball_temperature"]["10"]["rows"][0], results["ball_temperature"]["40"]["rows"][0]
-    assert hot["cor"] > cold["cor"]
+    assert hot["cor"] > cold["cor"], (cold["cor"], hot["cor"])
+    assert hot["contact_time_ms"] > cold["contact_time_ms"], (cold["contact_time_ms"], hot["contact_time_ms"])

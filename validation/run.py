@@ -26,7 +26,7 @@ from pathlib import Path
 import numpy as np
 
 import tennis
-from tennis.calibrate import REBOUND_TARGET
+from tennis.calibrate import PLATE_FRICTION, REBOUND_TARGET
 
 BALL_RIGID = {"inbound_speed": [5.0, 10.0, 15.0, 20.0, 25.0, 30.0],
               "variants": ["pressurised-ball", "punctured-ball", "pressurised-core", "punctured-core"]}
@@ -36,7 +36,7 @@ KEYS = ("rebound_speed", "cor", "contact_time_ms", "max_deformation_mm", "peak_f
 
 
 def _run(**kw) -> dict:
-    s = tennis.run(tennis.spec_from_dict({**kw, "friction": 0.0})).summary
+    s = tennis.run(tennis.spec_from_dict({**kw, "friction": PLATE_FRICTION})).summary
     return {k: s[k] for k in KEYS}
 
 

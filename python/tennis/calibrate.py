@@ -5,8 +5,10 @@ parameters by least squares to the reference model's rigid-plate rebound speeds
 The Prony moduli's printed exponents were damaged in the source (only their
 ratios are certain) and the felt's compression curve was never published, so
 these are the parameters the data must decide: ``prony_scale`` (factor on the
-Prony moduli), ``felt_modulus`` [Pa] and ``felt_viscosity`` [-] (factor on the
-felt's volumetric damping). The fit uses
+Prony moduli), ``felt_modulus`` [Pa] and ``felt_viscosity_quadratic`` [Pa s²]
+(the felt's quadratic material viscosity). The plate is the reference's smooth acrylic, friction
+``[contact] ball_rigid_friction`` = 0.62: friction changes even a perpendicular
+impact, since the contact patch spreads over the plate. The fit uses
 scipy.optimize.least_squares (the ``fit`` extra) in scaled, bounded variables.
 """
 
@@ -26,20 +28,26 @@ REBOUND_TARGET = {
 
 #: name -> (lower, upper, log-scaled). The felt's hysteresis, densification and
 #: unloading shape stay at their preset values: with six data points the fit can
-#: decide three parameters, and these three move the low-speed (Prony), mid-speed
-#: (felt stiffness) and high-speed (felt viscosity) rebound most independently.
+#: decide three parameters, and these three move the rubber loss (Prony), the
+#: felt stiffness and the felt's rate-dependent loss most independently. A
+#: hysteretic felt alone cannot fit: its loss grows too little with speed (best
+#: RMSE 1.6 m/s, 30 m/s rebound 19.1 m/s against 15.99), and a linear viscosity
+#: takes too much at 5 m/s before it takes enough at 30 m/s.
 PARAMETERS = {
     "prony_scale": (0.1, 10.0, True),
     "felt_modulus": (0.05e6, 5e6, True),
-    "felt_viscosity": (0.0, 3.3, False),
+    "felt_viscosity_quadratic": (1e-3, 5.0, True),
 }
+
+#: plate friction of the calibration target (reference [contact] ball_rigid_friction)
+PLATE_FRICTION = 0.62
 
 
 def rebound_speeds(ball: dict, speeds, *, mesh: str, threads: int = 0) -> np.ndarray:
     """Rebound speed [m/s] of perpendicular impacts on a rigid plate, one per inbound speed [m/s]."""
     out = []
     for s in speeds:
-        spec = tennis.spec_from_dict({"speed": float(s), "mesh": mesh, "friction": 0.0, "ball": dict(ball)})
+        spec = tennis.spec_from_dict({"speed": float(s), "mesh": mesh, "friction": PLATE_FRICTION, "ball": dict(ball)})
         try:
             out.append(tennis.run(spec, threads=threads).summary["rebound_speed"])
         except tennis.SimulationError:
@@ -79,12 +87,14 @@ def calibrate_ball(*, mesh: str = "default", start: dict | None = None, threads:
         history.append((ball, r))
         if progress:
             progress(f"eval {len(history)}: {ball} rmse {math.sqrt(np.mean(r ** 2)):.3f} m/s")
-        return r
+        # least squares on the COR (rebound / inbound): every speed counts by its
+        # relative error, so the slow impacts are fitted as closely as the fast ones
+        return r / np.array(speeds)
 
     u0 = np.array([np.clip(_to_unit(n, start[n]), 0.0, 1.0) for n in names])
     fit = least_squares(residual, u0, bounds=(0.0, 1.0), diff_step=0.02, x_scale=1.0, max_nfev=max_evaluations,
                         xtol=1e-3, ftol=1e-4)
-    best_ball, best_r = min(history, key=lambda h: float(np.sum(h[1] ** 2)))
+    best_ball, best_r = min(history, key=lambda h: float(np.sum((h[1] / np.array(speeds)) ** 2)))
     return {
         "parameters": best_ball,
         "speeds": speeds,

@@ -50,6 +50,8 @@ def _json_summary(s: dict) -> dict:
     out["rebound_sidespin"] = s["rebound_sidespin"]
     out["max_com_displacement_mm"] = s["max_com_displacement_mm"]
     out["inflated_diameter_mm"] = s["inflated_diameter_mm"]
+    for k in ("threads", "pass_seconds", "ns_per_element_step"):
+        out[k] = s[k]
     return out
 
 

@@ -17,8 +17,9 @@ REBOUND_HEIGHT = (1.35, 1.47)  # m
 def drop_test(*, mesh: str = "default", variant: str = "pressurised-ball", temperature: float = 22.0,
               threads: int = 0) -> dict:
     v_in = math.sqrt(2 * GRAVITY * DROP_HEIGHT)
+    # the rigid slab has the hard court's friction, as the calibration plate does
     spec = tennis.spec_from_dict({"speed": v_in, "mesh": mesh, "variant": variant, "temperature": temperature,
-                                  "friction": 0.0})
+                                  "surface": "hard"})
     r = tennis.run(spec, threads=threads)
     v_out = r.summary["cor"] * v_in
     h = v_out ** 2 / (2 * GRAVITY)

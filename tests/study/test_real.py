@@ -19,7 +19,7 @@ mesh = "coarse"
 speed = [10.0, 25.0]
 angle = [0.0, 30.0]
 """
-TIMING = ("wall_time_s", "total_time_s")
+TIMING = ("wall_time_s", "total_time_s", "pass_seconds", "ns_per_element_step")
 
 
 def without_timing(summary: dict) -> dict:
@@ -37,6 +37,7 @@ def serial_study(tmp_path_factory):
 
 def test_catalog_holds_what_tennis_run_returns(serial_study):
     import tennis
+    from tennis.revision import model_revision
 
     report, out = serial_study
     assert (report.total, report.done, report.failed) == (4, 4, 0)
@@ -45,7 +46,8 @@ def test_catalog_holds_what_tennis_run_returns(serial_study):
     for r in rows:
         assert json.loads((folder.run_dir(r.spec_hash) / "summary.json").read_text()) == r.outputs
         spec = tennis.spec_from_dict({"kind": "ball-surface", "mesh": "coarse", **r.inputs})
-        assert r.spec_hash == tennis.spec_hash(spec)
+        # a run's identity is its spec together with the model revision
+        assert r.spec_hash == tennis.spec_hash({"spec": r.spec, "model_revision": model_revision()})
         assert r.spec == json.loads(json.dumps(tennis.spec_to_dict(spec)))
         assert r.outputs["threads"] == 1
     first = rows[-1]

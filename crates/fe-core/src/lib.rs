@@ -19,6 +19,7 @@ pub mod model;
 pub mod probe;
 pub mod solver;
 pub mod state;
+pub mod sym3;
 
 pub use error::{ModelError, SimulationError};
 pub use model::{Model, ModelInput, Part, PartInput};

@@ -15,7 +15,8 @@ pub struct Part {
     /// Mass density [kg/m³].
     pub density: f64,
     pub material: Material,
-    /// Hourglass stiffness coefficient [-] (stiffness = coef · G · V₀Σ|Bₐ|²).
+    /// Fraction [-] of the assumed-strain hourglass stiffness (1 = exact bending of a
+    /// rectangular brick).
     pub hourglass_coef: f64,
     /// Linear bulk-viscosity coefficient [-] (LS-DYNA Q2, 0.06 by default).
     pub bulk_linear: f64,
@@ -128,6 +129,12 @@ fn validate_part(p: &Part) -> Result<(), ModelError> {
                 return err(format!("part '{n}' foam hysteresis = {}: allowed (0, 1] (stress ratio)", f.hysteresis));
             }
             check_positive(&format!("part '{n}' foam shape"), f.shape, "(dimensionless)")?;
+            if !(f.viscosity >= 0.0 && f.viscosity <= 1.0e3) {
+                return err(format!("part '{n}' foam viscosity = {}: allowed 0..1000 Pa s", f.viscosity));
+            }
+            if !(f.viscosity_quadratic >= 0.0 && f.viscosity_quadratic <= 10.0) {
+                return err(format!("part '{n}' foam viscosity_quadratic = {}: allowed 0..10 Pa s^2", f.viscosity_quadratic));
+            }
         }
     }
     Ok(())

@@ -2,6 +2,7 @@
 //! energy accounts and time.
 
 use crate::contact::plane::PlaneState;
+use crate::element::hex8::HourglassHistory;
 use crate::material::PRONY_MAX_TERMS;
 use crate::model::Model;
 use crate::{Mat3, Vec3};
@@ -15,11 +16,13 @@ pub struct HexHistory {
     pub prony: [Mat3; PRONY_MAX_TERMS],
     /// Largest nominal compressive strain reached by a foam element [-].
     pub foam_max: f64,
+    /// Hourglass forces and their work.
+    pub hourglass: HourglassHistory,
 }
 
 impl Default for HexHistory {
     fn default() -> Self {
-        Self { strain: Mat3::zeros(), prony: [Mat3::zeros(); PRONY_MAX_TERMS], foam_max: 0.0 }
+        Self { strain: Mat3::zeros(), prony: [Mat3::zeros(); PRONY_MAX_TERMS], foam_max: 0.0, hourglass: HourglassHistory::default() }
     }
 }
 

@@ -56,6 +56,8 @@ fn part_from(d: &Bound<'_, PyDict>) -> PyResult<Part> {
             densification: get(d, "foam_densification")?,
             hysteresis: get(d, "foam_hysteresis")?,
             shape: get(d, "foam_shape")?,
+            viscosity: get_or(d, "foam_viscosity", 0.0)?,
+            viscosity_quadratic: get_or(d, "foam_viscosity_quadratic", 0.0)?,
         }),
         other => return Err(PyValueError::new_err(format!("material '{other}': allowed 'rubber' or 'foam'"))),
     };
@@ -63,7 +65,7 @@ fn part_from(d: &Bound<'_, PyDict>) -> PyResult<Part> {
         name: get(d, "name")?,
         density: get(d, "density")?,
         material,
-        hourglass_coef: get_or(d, "hourglass_coef", 0.1)?,
+        hourglass_coef: get_or(d, "hourglass_coef", 1.0)?,
         bulk_linear: get_or(d, "bulk_linear", 0.06)?,
         bulk_quadratic: get_or(d, "bulk_quadratic", 1.5)?,
     })

@@ -17,7 +17,7 @@ from tennis.build.temperature import gas_pressure_absolute, modulus_factors
 from tennis.mesh.ball import BallMesh, ball_mesh
 from tennis.spec.ball import BallSpec
 
-HOURGLASS_COEF = 0.1
+HOURGLASS_COEF = 1.0  # fraction of the assumed-strain (exact bending) hourglass stiffness
 PENALTY_SCALE = 0.1
 
 
@@ -54,12 +54,13 @@ def _parts(ball: BallSpec, p: dict, volumes: tuple[float, float]) -> list[dict]:
             "name": "felt", "material": "foam", "density": p["felt_mass"] / volumes[1],
             "foam_modulus": p["felt_modulus"], "foam_densification": p["felt_densification"],
             "foam_hysteresis": p["felt_hysteresis"], "foam_shape": p["felt_shape"],
+            "foam_viscosity": p["felt_viscosity"], "foam_viscosity_quadratic": p["felt_viscosity_quadratic"],
             "hourglass_coef": HOURGLASS_COEF,
-            # The felt's rate-dependent (viscous) loss: volumetric damping of the bulk-viscosity
-            # form, q = rho l (c1^2 l e'^2 - c0 c e'), scaled by the calibrated felt_viscosity
-            # (1 = LS-DYNA's default 0.06 / 1.5). Its sound speed follows the densification
-            # tangent, so the loss grows with impact speed as the felt crushes.
-            "bulk_linear": 0.06 * p["felt_viscosity"], "bulk_quadratic": 1.5 * p["felt_viscosity"],
+            # The felt's loss is its hysteresis (and the optional material viscosity, in Pa s).
+            # No bulk viscosity: its q ~ rho l c e' grows with the element length l, so a
+            # felt damped that way dissipated more on coarser meshes (20 m/s rebound 13.6 /
+            # 13.9 / 15.1 m/s on coarse / default / fine), while the hysteretic felt converges.
+            "bulk_linear": 0.0, "bulk_quadratic": 0.0,
         })
     return parts
 

@@ -15,7 +15,7 @@ from tennis import _core
 MESH_PRESETS: dict[str, tuple[int, int, int]] = {
     "coarse": (6, 2, 1),
     "default": (8, 2, 1),
-    "fine": (12, 3, 2),
+    "fine": (16, 3, 1),
 }
 
 

@@ -32,12 +32,13 @@ PRINCE_TOUR: dict = {
     "reference_temperature": 295.15,
     "temperature_factors": [(283.15, 1.10, 1.75), (295.15, 1.0, 1.0), (313.15, 0.90, 0.80)],
     # calibrated (tennis calibrate ball)
-    "prony_scale": 3.0947,           # factor on prony_g
-    "felt_modulus": 0.27708e6,       # Pa, initial compressive modulus
+    "prony_scale": 0.97272,           # factor on prony_g
+    "felt_modulus": 0.22188e6,       # Pa, initial compressive modulus
     "felt_densification": 0.9,    # nominal strain (fixed in the fit)
     "felt_hysteresis": 0.05,      # unloading stress ratio at full unload (fixed in the fit)
     "felt_shape": 6.0,            # unloading curve exponent (fixed in the fit)
-    "felt_viscosity": 2.1812,       # factor on the felt's volumetric damping (1 = LS-DYNA default bulk viscosity)
+    "felt_viscosity": 0.0,          # Pa s, the felt's linear (Darcy) material viscosity (fixed in the fit)
+    "felt_viscosity_quadratic": 0.15898,  # Pa s^2, the felt's quadratic (Forchheimer) material viscosity
 }
 
 #: Residual of the committed calibration (rebound speed on a rigid plate, default mesh).

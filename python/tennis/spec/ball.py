@@ -20,7 +20,8 @@ class BallSpec:
     mesh: "coarse" | "default" | "fine". The remaining fields override the preset's
     calibrated parameters (None = preset value): prony_scale [-] (factor on the
     Prony moduli), felt_modulus [Pa], felt_hysteresis [-], felt_densification [-],
-    felt_shape [-], felt_viscosity [-] (factor on the felt's volumetric damping),
+    felt_shape [-], felt_viscosity [Pa s] and felt_viscosity_quadratic [Pa s^2] (the
+    felt's material viscosity, sigma = (eta + eta2 |D|) D),
     gauge_pressure [Pa] at the reference volume.
     """
 
@@ -34,6 +35,7 @@ class BallSpec:
     felt_densification: float | None = None
     felt_shape: float | None = None
     felt_viscosity: float | None = None
+    felt_viscosity_quadratic: float | None = None
     gauge_pressure: float | None = None
 
     def __post_init__(self):
@@ -47,7 +49,8 @@ class BallSpec:
             "felt_hysteresis": (0.0, 1.0, "(unloading stress ratio, dimensionless)", True),
             "felt_densification": (0.05, 1.0, "(nominal strain, dimensionless)", False),
             "felt_shape": (0.1, 10.0, "(dimensionless)", False),
-            "felt_viscosity": (0.0, 3.3, "(factor on the felt's volumetric damping, dimensionless)", False),
+            "felt_viscosity": (0.0, 1000.0, "Pa s", False),
+            "felt_viscosity_quadratic": (0.0, 10.0, "Pa s^2", False),
             "gauge_pressure": (0.0, 3e5, "Pa", False),
         }
         for name, (lo, hi, unit, lo_open) in ranges.items():

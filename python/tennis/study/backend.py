@@ -51,11 +51,17 @@ def backend_real() -> Backend:
 
 
 def spec_check_with(tennis) -> Callable[[dict], tuple[dict, str]]:
-    """A spec_check built on tennis.spec_from_dict / spec_to_dict / spec_hash."""
+    """A spec_check built on tennis.spec_from_dict / spec_to_dict / spec_hash. The hash
+    also covers the model revision (version, presets), so recalibrated presets give
+    new run identities and a resumed study does not reuse results of the old model."""
+    from tennis.revision import model_revision
+
+    revision = model_revision()
 
     def spec_check(d: dict) -> tuple[dict, str]:
         spec = tennis.spec_from_dict(d)
-        return json_clean(tennis.spec_to_dict(spec)), str(tennis.spec_hash(spec))
+        norm = json_clean(tennis.spec_to_dict(spec))
+        return norm, str(tennis.spec_hash({"spec": norm, "model_revision": revision}))
 
     return spec_check
 

@@ -1,5 +1,5 @@
-//! 8-node hexahedron, one-point (mean-gradient) integration with stiffness
-//! hourglass control, total-Lagrangian.
+//! 8-node hexahedron, one-point (mean-gradient) integration with assumed-strain
+//! hourglass stabilisation, total-Lagrangian.
 //!
 //! The deformation gradient is F = Σₐ xₐ ⊗ Bₐ with the uniform gradient
 //! Bₐ = (1/V₀)∫ ∂Nₐ/∂X dV of Flanagan & Belytschko (1981, IJNME 17:679), computed
@@ -7,8 +7,12 @@
 //! the element passes the patch test on distorted meshes. The nodal forces
 //! fₐ = −V₀ P Bₐ are the exact derivative of the element energy V₀Ψ(F).
 //! The hourglass modes qᵅ = Σₐ xₐ γₐᵅ (γ orthogonal to every affine field) are
-//! resisted by an elastic stiffness, so the hourglass energy ½kΣ|qᵅ|² is known
-//! exactly and rigid motion gives zero force.
+//! resisted by an elastic stiffness per mode and element axis that equals the
+//! exact bending stiffness of a rectangular brick (so one element through a shell
+//! bends as the continuum does, without shear locking); rigid motion gives zero
+//! force. An arbitrary stiffness fraction of the shear modulus (the Flanagan–
+//! Belytschko form) made the ball's bending, and so its rebound, depend on the
+//! element aspect ratio: 20 m/s rebounds spread by 5 % over 8–20 cells per cube edge.
 
 use crate::{Mat3, Vec3};
 
@@ -41,8 +45,41 @@ pub struct HexReference {
     pub grad: [Vec3; 8],
     /// Hourglass shape vectors γₐᵅ [-], 4 modes × 8 nodes.
     pub hourglass: [[f64; 8]; 4],
-    /// V₀ Σₐ|Bₐ|² [m], the geometric factor of the hourglass stiffness.
-    pub hourglass_scale: f64,
+    /// Geometric factors [m] of the assumed-strain hourglass stiffness, per mode
+    /// and local axis: kᵅᵢ = E·normal[α][i] + G·shear[α][i].
+    pub hourglass_normal: [[f64; 3]; 4],
+    pub hourglass_shear: [[f64; 3]; 4],
+}
+
+/// Hourglass history of one element, in its own axes.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct HourglassHistory {
+    /// Mode amplitudes qᵅᵢ at the last evaluation [m], 4 modes × 3 axes.
+    pub amplitude: [[f64; 3]; 4],
+    /// Generalised hourglass forces Qᵅᵢ [N], 4 modes × 3 axes.
+    pub force: [[f64; 3]; 4],
+    /// The same amplitudes and forces as vectors [m], [N], one per mode, for the
+    /// work of the step.
+    pub amplitude_global: [Vec3; 4],
+    pub force_global: [Vec3; 4],
+    /// Work done by the hourglass forces [J].
+    pub energy: f64,
+}
+
+/// Natural coordinates each hourglass base vector is the product of (HOURGLASS_BASE
+/// order: ηζ, ξζ, ξη, ξηζ).
+const HOURGLASS_AXES: [&[usize]; 4] = [&[1, 2], &[0, 2], &[0, 1], &[0, 1, 2]];
+
+/// Half-length vectors ∂x/∂ξᵢ at the element centre [m], i = ξ, η, ζ.
+fn half_axes(x: &[Vec3; 8]) -> [Vec3; 3] {
+    std::array::from_fn(|i| (0..8).map(|a| x[a] * HEX_CORNERS[a][i]).sum::<Vec3>() * 0.125)
+}
+
+/// Orthonormal element axes from the half-length vectors (Gram–Schmidt, ξ first).
+fn element_axes(h: &[Vec3; 3]) -> [Vec3; 3] {
+    let e0 = h[0].normalize();
+    let e1 = (h[1] - e0 * e0.dot(&h[1])).normalize();
+    [e0, e1, e0.cross(&e1)]
 }
 
 fn shape_gradient_natural(a: usize, p: [f64; 3]) -> Vec3 {
@@ -101,8 +138,26 @@ impl HexReference {
                 hourglass[m][a] = 0.125 * (base[a] - hx.dot(&grad[a]));
             }
         }
-        let hourglass_scale = volume * grad.iter().map(|b| b.norm_squared()).sum::<f64>();
-        Some(Self { volume, grad, hourglass, hourglass_scale })
+        // Exact linear-strain energy of u = q eᵢ hᵅ(ξ, η, ζ) in a rectangular brick of
+        // half-lengths l, keeping the normal (bending) strain ∂uᵢ/∂xᵢ and dropping the
+        // parasitic shear that locks thin elements (Belytschko & Bindeman 1993, the
+        // assumed-strain idea): kᵅᵢ = E V/(3 lᵢ²) when ξᵢ is a factor of hᵅ (V/9 for
+        // ξηζ); else the mode is a warp whose softer shear is kept, G V/(3 l_max²).
+        let l = half_axes(x).map(|h| h.norm());
+        let mut hourglass_normal = [[0.0; 3]; 4];
+        let mut hourglass_shear = [[0.0; 3]; 4];
+        for (m, axes) in HOURGLASS_AXES.iter().enumerate() {
+            let mean_square = if axes.len() == 3 { 1.0 / 9.0 } else { 1.0 / 3.0 };
+            for i in 0..3 {
+                if axes.contains(&i) {
+                    hourglass_normal[m][i] = volume * mean_square / (l[i] * l[i]);
+                } else {
+                    let l_max = axes.iter().map(|&j| l[j]).fold(0.0, f64::max);
+                    hourglass_shear[m][i] = volume / (3.0 * l_max * l_max);
+                }
+            }
+        }
+        Some(Self { volume, grad, hourglass, hourglass_normal, hourglass_shear })
     }
 
     /// Deformation gradient F = Σ xₐ ⊗ Bₐ.
@@ -132,15 +187,34 @@ impl HexReference {
         }
     }
 
-    /// Nodal hourglass forces [N] for stiffness `k` [N/m]; returns the energy [J].
-    pub fn hourglass_forces(&self, x: &[Vec3; 8], k: f64, f: &mut [Vec3; 8]) -> f64 {
+    /// Assumed-strain hourglass forces [N] for Young's modulus `e` [Pa] and shear
+    /// modulus `g` [Pa], scaled by `coef` [-], in the element's current axes (so a
+    /// rotated element resists its modes alike). The generalised forces are updated
+    /// incrementally, Qᵅᵢ += kᵅᵢ Δqᵅᵢ, and their work is accumulated, so a stiffness
+    /// that changes with the material's tangent (a crushing foam) keeps the energy it
+    /// was given. The energy is the trapezoid-rule work of the nodal hourglass
+    /// forces (the vectors Qᵅ on Δqᵅ), so it closes the balance with the solid pass's
+    /// work exactly. Returns the hourglass energy [J].
+    pub fn hourglass_forces(&self, x: &[Vec3; 8], e: f64, g: f64, coef: f64, hist: &mut HourglassHistory, f: &mut [Vec3; 8]) -> f64 {
         let q = self.hourglass_modes(x);
+        let axes = element_axes(&half_axes(x));
         for m in 0..4 {
+            let mut force_mode = Vec3::zeros();
+            for (i, axis) in axes.iter().enumerate() {
+                let k = coef * (e * self.hourglass_normal[m][i] + g * self.hourglass_shear[m][i]);
+                let qi = axis.dot(&q[m]);
+                hist.force[m][i] += k * (qi - hist.amplitude[m][i]);
+                hist.amplitude[m][i] = qi;
+                force_mode += axis * hist.force[m][i];
+            }
+            hist.energy += 0.5 * (hist.force_global[m] + force_mode).dot(&(q[m] - hist.amplitude_global[m]));
+            hist.force_global[m] = force_mode;
+            hist.amplitude_global[m] = q[m];
             for a in 0..8 {
-                f[a] -= q[m] * (k * self.hourglass[m][a]);
+                f[a] -= force_mode * self.hourglass[m][a];
             }
         }
-        0.5 * k * q.iter().map(|v| v.norm_squared()).sum::<f64>()
+        hist.energy
     }
 }
 
@@ -180,6 +254,46 @@ mod tests {
         let y: [Vec3; 8] = std::array::from_fn(|i| a * x[i] + t);
         assert!(r.hourglass_modes(&y).iter().all(|q| q.norm() < 1e-15));
         assert!((r.deformation_gradient(&y) - a).norm() < 1e-12);
+    }
+
+    /// One element through a beam in pure bending stores the exact beam energy
+    /// ½ E I κ² L in its hourglass mode, also when the beam is rotated.
+    #[test]
+    fn pure_bending_of_one_brick_stores_the_beam_energy() {
+        let (a, b, c) = (3e-3, 0.8e-3, 2e-3);
+        let brick: [Vec3; 8] = std::array::from_fn(|n| {
+            let k = HEX_CORNERS[n];
+            Vec3::new(a * k[0], b * k[1], c * k[2])
+        });
+        let rot = nalgebra::Rotation3::from_euler_angles(0.3, -0.7, 1.1).into_inner();
+        let (young, shear, kappa) = (6.0e6, 2.0e6, 4.0);
+        for turn in [Mat3::identity(), rot] {
+            let x0: [Vec3; 8] = std::array::from_fn(|n| turn * brick[n]);
+            let r = HexReference::new(&x0).unwrap();
+            // beam along x bent in the x-y plane: u = (−κxy, κx²/2, 0)
+            let x: [Vec3; 8] = std::array::from_fn(|n| {
+                let p = brick[n];
+                turn * (p + Vec3::new(-kappa * p.x * p.y, 0.5 * kappa * p.x * p.x, 0.0))
+            });
+            let mut f = [Vec3::zeros(); 8];
+            let energy = r.hourglass_forces(&x, young, shear, 1.0, &mut HourglassHistory::default(), &mut f);
+            let inertia = (2.0 * c) * (2.0 * b).powi(3) / 12.0;
+            let exact = 0.5 * young * inertia * kappa * kappa * (2.0 * a);
+            assert!((energy - exact).abs() < 1e-9 * exact, "{energy} vs {exact}");
+            // the forces are self-equilibrated
+            assert!(f.iter().sum::<Vec3>().norm() < 1e-12 * f[0].norm());
+        }
+    }
+
+    #[test]
+    fn rigid_rotation_gives_no_hourglass_force() {
+        let x0 = distorted();
+        let r = HexReference::new(&x0).unwrap();
+        let rot = nalgebra::Rotation3::from_euler_angles(0.9, 0.4, -1.3).into_inner();
+        let x: [Vec3; 8] = std::array::from_fn(|n| rot * x0[n] + Vec3::new(1.0, 2.0, 3.0));
+        let mut f = [Vec3::zeros(); 8];
+        let energy = r.hourglass_forces(&x, 6e6, 2e6, 1.0, &mut HourglassHistory::default(), &mut f);
+        assert!(energy < 1e-20 && f.iter().all(|v| v.norm() < 1e-9));
     }
 
     #[test]

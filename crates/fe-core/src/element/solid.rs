@@ -63,10 +63,8 @@ fn dilatational_length(reference: &HexReference, f_inv: &Mat3) -> f64 {
 
 /// Principal stretches and spatial principal directions of F.
 fn principal(f: &Mat3) -> ([f64; 3], Mat3) {
-    let b = f * f.transpose();
-    let eig = nalgebra::SymmetricEigen::new(b);
-    let l = [eig.eigenvalues[0].max(0.0).sqrt(), eig.eigenvalues[1].max(0.0).sqrt(), eig.eigenvalues[2].max(0.0).sqrt()];
-    (l, eig.eigenvectors)
+    let (l2, vectors) = crate::sym3::sym_eigen(&(f * f.transpose()));
+    ([l2[0].max(0.0).sqrt(), l2[1].max(0.0).sqrt(), l2[2].max(0.0).sqrt()], vectors)
 }
 
 /// Forces and report of one hexahedron. `x`, `v`: its node positions [m] and
@@ -117,29 +115,48 @@ pub fn hex_kernel(
             tau += f * s_v * f.transpose();
         }
     }
-    // bulk viscosity from the volumetric strain rate tr(L) = tr(Ḟ F⁻¹)
+    // velocity gradient L = Ḟ F⁻¹: its trace drives the bulk viscosity, its
+    // symmetric part D the foam's material viscosity
     let f_inv = f.try_inverse().ok_or(j)?;
     let mut f_dot = Mat3::zeros();
     for a in 0..8 {
         f_dot += v[a] * reference.grad[a].transpose();
     }
-    let rate = (f_dot * f_inv).trace();
+    let l_vel = f_dot * f_inv;
+    let rate = l_vel.trace();
     let volume = j * reference.volume;
     let length = dilatational_length(reference, &f_inv);
     let c = (modulus / part.density).sqrt();
     let mut q_speed = 0.0;
+    if let Material::Foam(foam) = &part.material {
+        if foam.viscosity > 0.0 || foam.viscosity_quadratic > 0.0 {
+            let d = (l_vel + l_vel.transpose()) * 0.5;
+            let (sigma, power, eta) = foam.viscous_stress(&d);
+            tau += sigma * j;
+            out.viscous_power += power * volume;
+            // a viscous stress η ε̇ shortens the stable step like a linear bulk
+            // viscosity of the same size: q = ρ l (η/(ρ l)) ε̇
+            q_speed += eta / (part.density * length);
+        }
+    }
     if rate < 0.0 {
         let q = part.density * length * (part.bulk_quadratic * part.bulk_quadratic * length * rate * rate - part.bulk_linear * c * rate);
         tau -= Mat3::identity() * (j * q);
-        out.viscous_power = -q * rate * volume;
-        q_speed = part.bulk_linear * c + part.bulk_quadratic * part.bulk_quadratic * length * rate.abs();
+        out.viscous_power += -q * rate * volume;
+        q_speed += part.bulk_linear * c + part.bulk_quadratic * part.bulk_quadratic * length * rate.abs();
     }
     out.dt = length / (q_speed + (q_speed * q_speed + c * c).sqrt());
     let p = tau * f_inv.transpose();
     *force = [Vec3::zeros(); 8];
     reference.stress_forces(&p, force);
-    let k_hg = part.hourglass_coef * part.shear_modulus() * reference.hourglass_scale;
-    out.hourglass_energy = reference.hourglass_forces(x, k_hg, force);
+    // Hourglass moduli: the rubber's instantaneous ones (E = 3G, nearly
+    // incompressible); a crushed foam is far stiffer than its initial modulus, so
+    // it uses its current loading tangent (ν ≈ 0: G = E/2).
+    let (hg_young, hg_shear) = match &part.material {
+        Material::Foam(_) => (modulus, 0.5 * modulus),
+        Material::Rubber { .. } => (3.0 * part.shear_modulus(), part.shear_modulus()),
+    };
+    out.hourglass_energy = reference.hourglass_forces(x, hg_young, hg_shear, part.hourglass_coef, &mut history.hourglass, force);
     Ok(out)
 }
 
@@ -201,7 +218,7 @@ mod tests {
     use crate::fixtures;
 
     fn part(material: crate::material::Material) -> Part {
-        Part { name: "p".into(), density: 1200.0, material, hourglass_coef: 0.1, bulk_linear: 0.0, bulk_quadratic: 0.0 }
+        Part { name: "p".into(), density: 1200.0, material, hourglass_coef: 1.0, bulk_linear: 0.0, bulk_quadratic: 0.0 }
     }
 
     fn cube(h: f64) -> [Vec3; 8] {
@@ -215,28 +232,34 @@ mod tests {
         o.strain_energy + o.hourglass_energy
     }
 
-    /// The fast kernel's forces equal minus the numerical derivative of its energy.
+    /// The fast kernel's forces equal minus the numerical derivative of its energy:
+    /// exactly for the stress part; to first order in the hourglass amplitude for
+    /// the hourglass part, whose stiffness follows the element axes (the axes'
+    /// own derivative is left out, as in every co-rotational stabilisation).
     #[test]
     fn forces_are_minus_the_energy_gradient() {
         let x0 = cube(2e-3);
         let r = HexReference::new(&x0).unwrap();
-        let p = part(fixtures::rubber(0.0));
-        let mut x = x0;
-        for (a, xa) in x.iter_mut().enumerate() {
-            *xa += Vec3::new(0.05 * (a as f64 - 3.0), 0.03 * ((a * 7 % 5) as f64 - 2.0), -0.02 * (a % 3) as f64) * 1e-3;
-        }
-        let mut h = HexHistory::default();
-        let mut f = [Vec3::zeros(); 8];
-        hex_kernel(&p, &r, &x, &[Vec3::zeros(); 8], &mut h, SolidOptions { dt: 0.0, viscoelastic: false }, &mut f).unwrap();
-        let step = 1e-9;
-        for a in 0..8 {
-            for k in 0..3 {
-                let mut xp = x;
-                xp[a][k] += step;
-                let mut xm = x;
-                xm[a][k] -= step;
-                let g = (energy(&p, &r, &xp) - energy(&p, &r, &xm)) / (2.0 * step);
-                assert!((f[a][k] + g).abs() < 1e-4 * f[a].norm().max(1.0), "node {a} dir {k}: f {} vs -dW {}", f[a][k], -g);
+        for (coef, tol) in [(0.0, 1e-6), (1.0, 1e-3)] {
+            let mut p = part(fixtures::rubber(0.0));
+            p.hourglass_coef = coef;
+            let mut x = x0;
+            for (a, xa) in x.iter_mut().enumerate() {
+                *xa += Vec3::new(0.05 * (a as f64 - 3.0), 0.03 * ((a * 7 % 5) as f64 - 2.0), -0.02 * (a % 3) as f64) * 1e-3;
+            }
+            let mut h = HexHistory::default();
+            let mut f = [Vec3::zeros(); 8];
+            hex_kernel(&p, &r, &x, &[Vec3::zeros(); 8], &mut h, SolidOptions { dt: 0.0, viscoelastic: false }, &mut f).unwrap();
+            let step = 1e-9;
+            for a in 0..8 {
+                for k in 0..3 {
+                    let mut xp = x;
+                    xp[a][k] += step;
+                    let mut xm = x;
+                    xm[a][k] -= step;
+                    let g = (energy(&p, &r, &xp) - energy(&p, &r, &xm)) / (2.0 * step);
+                    assert!((f[a][k] + g).abs() < tol * f[a].norm().max(1.0), "coef {coef} node {a} dir {k}: f {} vs -dW {}", f[a][k], -g);
+                }
             }
         }
     }

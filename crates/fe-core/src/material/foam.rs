@@ -16,6 +16,14 @@
 //! hysteretic-unloading idea of *MAT_057 (its HU and SHAPE parameters) written as a
 //! closed-form curve so that it needs no tabulated data, which were not published
 //! for this felt; E, h and n are calibrated against ball rebound.
+//!
+//! The felt's rate-dependent loss is a material viscosity, Cauchy stress
+//! σᵥ = (η + η₂‖D‖) D with D the rate of deformation and ‖D‖ = √(D:D): the linear
+//! (Darcy) and quadratic (Forchheimer) drag of the air forced through a porous
+//! fibre mat, so the loss grows with impact speed as a felt's does. Unlike the
+//! bulk-viscosity form q ∝ ρ l c ε̇, whose dissipation grows with element length l,
+//! η [Pa·s] and η₂ [Pa·s²] are material constants, and the felt's loss does not
+//! change when the mesh is refined.
 
 /// Felt foam parameters.
 #[derive(Debug, Clone, PartialEq)]
@@ -28,6 +36,10 @@ pub struct Foam {
     pub hysteresis: f64,
     /// Unloading curve shape exponent n [-], > 0.
     pub shape: f64,
+    /// Linear material viscosity η [Pa·s], ≥ 0.
+    pub viscosity: f64,
+    /// Quadratic material viscosity η₂ [Pa·s²], ≥ 0 (σᵥ = (η + η₂‖D‖) D).
+    pub viscosity_quadratic: f64,
 }
 
 /// Largest strain used in the loading curve, as a fraction of e_d: beyond it the
@@ -85,6 +97,15 @@ impl Foam {
         (tau, tangent)
     }
 
+    /// Viscous Cauchy stress [Pa] for the rate of deformation `d` [1/s], the power
+    /// it dissipates per current volume [W/m³] (≥ 0), and the effective viscosity
+    /// η + η₂‖D‖ [Pa·s] that bounds the stable step.
+    pub fn viscous_stress(&self, d: &crate::Mat3) -> (crate::Mat3, f64, f64) {
+        let rate2 = d.norm_squared();
+        let eta = self.viscosity + self.viscosity_quadratic * rate2.sqrt();
+        (d * eta, eta * rate2, eta)
+    }
+
     /// Energy per reference volume [J/m³] stored on the loading curve at strain `e`
     /// (trapezoid-free closed form of ∫₀ᵉ s de inside the curve's smooth range).
     pub fn loading_energy(&self, e: f64) -> f64 {
@@ -110,7 +131,7 @@ mod tests {
     use super::*;
 
     fn felt() -> Foam {
-        Foam { modulus: 1.0e6, densification: 0.8, hysteresis: 0.3, shape: 2.0 }
+        Foam { modulus: 1.0e6, densification: 0.8, hysteresis: 0.3, shape: 2.0, viscosity: 5.0, viscosity_quadratic: 0.0 }
     }
 
     #[test]
@@ -139,6 +160,24 @@ mod tests {
         assert!(load[0] < 0.0);
         assert!((f.unloading_factor(0.4, 0.4) - 1.0).abs() < 1e-12);
         assert!((f.unloading_factor(0.0, 0.4) - 0.3).abs() < 1e-12);
+    }
+
+    #[test]
+    fn viscous_stress_is_linear_in_the_rate_and_dissipates() {
+        let f = felt();
+        let d = crate::Mat3::new(-200.0, 10.0, 0.0, 10.0, 50.0, 0.0, 0.0, 0.0, 30.0);
+        let (s, power, _) = f.viscous_stress(&d);
+        assert!((s[(0, 0)] + 1000.0).abs() < 1e-9 && (s[(0, 1)] - 50.0).abs() < 1e-9);
+        // power = σ:D = η D:D
+        assert!((power - (s.component_mul(&d)).sum()).abs() < 1e-9 * power && power > 0.0);
+        let (s2, _, _) = f.viscous_stress(&(d * 2.0));
+        assert!((s2 - s * 2.0).norm() < 1e-9);
+        // the quadratic term: stress ∝ ‖D‖ D, power ∝ ‖D‖³
+        let q = Foam { viscosity: 0.0, viscosity_quadratic: 0.01, ..felt() };
+        let (s1, p1, eta) = q.viscous_stress(&d);
+        let (s3, p3, _) = q.viscous_stress(&(d * 3.0));
+        assert!((eta - 0.01 * d.norm()).abs() < 1e-12 && (s3 - s1 * 9.0).norm() < 1e-9 * s3.norm());
+        assert!((p3 - 27.0 * p1).abs() < 1e-9 * p3);
     }
 
     #[test]

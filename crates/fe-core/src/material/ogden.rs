@@ -26,12 +26,14 @@ impl Ogden {
     /// [J/m³] for principal stretches `lambda` with J = λ₁λ₂λ₃.
     pub fn kirchhoff(&self, lambda: [f64; 3]) -> ([f64; 3], f64) {
         let j = lambda[0] * lambda[1] * lambda[2];
-        let jm13 = j.powf(-1.0 / 3.0);
-        let bar = [lambda[0] * jm13, lambda[1] * jm13, lambda[2] * jm13];
+        // λ̄ₖ^α = exp(α ln λ̄ₖ): three logarithms serve every term
+        let ln = [lambda[0].ln(), lambda[1].ln(), lambda[2].ln()];
+        let ln_j3 = (ln[0] + ln[1] + ln[2]) / 3.0;
+        let ln_bar = [ln[0] - ln_j3, ln[1] - ln_j3, ln[2] - ln_j3];
         let mut tau = [0.0; 3];
         let mut energy = 0.5 * self.bulk * (j - 1.0) * (j - 1.0);
         for (&mu, &alpha) in self.mu.iter().zip(&self.alpha) {
-            let p = [bar[0].powf(alpha), bar[1].powf(alpha), bar[2].powf(alpha)];
+            let p = [(alpha * ln_bar[0]).exp(), (alpha * ln_bar[1]).exp(), (alpha * ln_bar[2]).exp()];
             let mean = (p[0] + p[1] + p[2]) / 3.0;
             for k in 0..3 {
                 tau[k] += mu * (p[k] - mean);

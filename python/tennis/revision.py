@@ -1,0 +1,28 @@
+"""The model revision: a short digest of everything besides a spec that decides a
+result (package version, every preset table, mesh presets, builder constants).
+
+A study identifies a run by the hash of its spec together with this revision, so a
+study resumed after the presets were recalibrated runs again instead of reusing
+numbers from the old model.
+"""
+
+from __future__ import annotations
+
+import importlib
+import pkgutil
+
+
+def model_revision() -> str:
+    """20-hex-digit digest of the package version and its model tables."""
+    import tennis
+    import tennis.presets as presets
+    from tennis.build import ball as build_ball
+    from tennis.mesh.ball import MESH_PRESETS
+    from tennis.spec.shot import spec_hash
+
+    tables: dict = {"version": tennis.__version__, "mesh": MESH_PRESETS,
+                    "build_ball": {k: v for k, v in vars(build_ball).items() if k.isupper()}}
+    for module in pkgutil.iter_modules(presets.__path__):
+        mod = importlib.import_module(f"tennis.presets.{module.name}")
+        tables[module.name] = {k: v for k, v in vars(mod).items() if k.isupper()}
+    return spec_hash(tables)
