@@ -45,10 +45,11 @@ PRINCE_TOUR: dict = {
 CALIBRATION: dict = {
     "target": "[calibration.ball_rigid_rebound] (reference model, 5-30 m/s)",
     "mesh": "default",
-    "rmse_m_per_s": 0.131,
-    "evaluations": 17,
-    "note": "scipy least_squares (trust region, bounded, scaled); the objective is noisy at the 0.1 m/s level "
-            "(contact discretisation), so the best evaluated point is kept",
+    "plate_friction": 0.62,
+    "rmse_m_per_s": 0.066,
+    "evaluations": 29,
+    "note": "scipy least_squares (trust region, bounded, scaled) on the COR; the objective is noisy at the "
+            "0.01 m/s level (contact discretisation), so the best evaluated point is kept",
 }
 
 BALL_PRESETS: dict[str, dict] = {"prince-tour": PRINCE_TOUR}
