@@ -1,0 +1,1 @@
+"""The racket: assembled beam model, mass properties, modes and design by targets."""
