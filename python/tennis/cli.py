@@ -182,6 +182,9 @@ def build_parser() -> argparse.ArgumentParser:
     q.add_argument("--threads", type=int, default=0, help="core threads (0 = all cores)")
     q.set_defaults(func=cmd_demo)
 
+    from tennis.racket.cli import register as register_racket
+
+    register_racket(sub)
     try:
         from tennis.study.cli import register
     except ImportError:

@@ -254,3 +254,21 @@ def load_racket(text_or_name: str) -> RacketSpec:
     except tomllib.TOMLDecodeError as e:
         raise SpecError(f"racket = {text_or_name!r}: not valid TOML ({e})") from None
     return racket_from_dict(d.get("racket", d))
+
+
+def racket_to_toml(spec: RacketSpec) -> str:
+    """The spec as a ``[racket]`` TOML document (load_racket reads it back)."""
+    d = racket_to_dict(spec)
+
+    def val(v):
+        return json.dumps(v) if isinstance(v, str) else repr(v) if isinstance(v, float) else str(v).lower() \
+            if isinstance(v, bool) else str(v)
+
+    lines = ["[racket]"]
+    lead = d.pop("lead")
+    parts = {p: d.pop(p) for p in PARTS}
+    lines += [f"{k} = {val(v)}" for k, v in d.items()]
+    lines.append("lead = [" + ", ".join(f"{{ clock = {t['clock']!r}, mass = {t['mass']!r} }}" for t in lead) + "]")
+    for p, fields in parts.items():
+        lines += ["", f"[racket.{p}]"] + [f"{k} = {val(v)}" for k, v in fields.items()]
+    return "\n".join(lines) + "\n"

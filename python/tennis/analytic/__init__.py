@@ -1,0 +1,1 @@
+"""Reduced models beside the FE answers: the rigid-body racket."""

@@ -1,0 +1,41 @@
+"""The racket-props report: mass properties and modes of the three mounts, JSON-able.
+
+Customary units in key names: g, cm, kg cm^2, Hz, m (distances from the butt)."""
+
+from __future__ import annotations
+
+from tennis.racket.modal import CLAMP_LENGTH, ModeSet, modal_analysis
+from tennis.racket.model import build_model
+from tennis.racket.properties import properties_of
+from tennis.spec.racket import RacketSpec, racket_hash
+
+
+def _modes(ms: ModeSet) -> dict:
+    return {"frequency_hz": [float(f) for f in ms.mode_frequency], "kind": list(ms.mode_kind),
+            "nodes_from_butt_m": [list(n) for n in ms.mode_nodes], "first_frequency_hz": ms.first_frequency}
+
+
+def racket_report(spec: RacketSpec, *, modes: int = 6, clamp_length: float = CLAMP_LENGTH) -> tuple[dict, dict]:
+    """(report dict, {mount: ModeSet}) of ``spec``."""
+    unstrung = build_model(spec)
+    strung = build_model(spec, strung=True)
+    sets = {"free": modal_analysis(spec, mount="free", count=modes, model=unstrung),
+            "handle-clamped": modal_analysis(spec, mount="handle-clamped", count=modes, clamp_length=clamp_length,
+                                             model=unstrung),
+            "strung": modal_analysis(spec, mount="strung", count=modes, model=strung)}
+    f_free, f_strung = sets["free"].first_frequency, sets["strung"].first_frequency
+    report = {
+        "racket": spec.name, "source": spec.source, "spec_hash": racket_hash(spec),
+        "length_m": spec.length,
+        "properties": properties_of(unstrung).report(),
+        "strung_properties": properties_of(strung).report(),
+        "string_mass_g": 1e3 * (properties_of(strung).mass - properties_of(unstrung).mass),
+        "modes": {k: _modes(v) for k, v in sets.items()},
+        "first_frequency_hz": f_free,
+        "strung_first_frequency_hz": f_strung,
+        "strung_frequency_drop": 1.0 - f_strung / f_free,
+        "rigid_mode_frequency_hz": [float(f) for f in sets["free"].rigid_frequency],
+        "clamp_length_m": clamp_length, "string_tension_n": spec.string_tension,
+        "damping_ratio": spec.damping_ratio,
+    }
+    return report, sets
