@@ -110,8 +110,6 @@ def build_frame(spec: RacketSpec, *, element_size: float | None = None) -> Frame
     y_handle = y0 + spec.handle_length
     y_split = y_handle + spec.shaft_length
     tj = _polar_param(a, b, math.pi - math.radians(spec.throat_angle))   # +x junction, in (pi/2, pi)
-    if _hoop_point(a, b, tj)[1] <= y_split + 0.01:
-        _no_room(spec)
 
     nodes: list[np.ndarray] = []
     beams: list[tuple[int, int, int]] = []
@@ -149,13 +147,6 @@ def build_frame(spec: RacketSpec, *, element_size: float | None = None) -> Frame
     return FrameMesh(node_x=node_x, beam_nodes=beam[:, :2].copy(), beam_part=beam[:, 2].copy(), beam_normal=normal,
                      hole_x=hole_x, hole_kind=kind, hole_string=string, hole_end=end,
                      path_nodes=np.array(path, dtype=np.int64), butt_node=handle[0], tip_node=tip)
-
-
-def _no_room(spec):
-    from tennis.errors import SpecError
-
-    raise SpecError(f"racket.throat_angle = {spec.throat_angle!r}: the arms would meet the hoop below the shaft; "
-                    f"allowed a larger angle or a shorter handle_length + shaft_length (deg, m)")
 
 
 def hole_points(spec: RacketSpec):

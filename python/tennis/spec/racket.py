@@ -20,6 +20,7 @@ from __future__ import annotations
 import dataclasses
 import hashlib
 import json
+import math
 from dataclasses import dataclass, field
 
 from tennis.errors import SpecError, check_range
@@ -93,7 +94,8 @@ class RacketSpec:
     at dampener_y); string_mass: strung mass of the string bed (None = the bed's string
     length x the reference string's linear density); mains, crosses: string pattern
     (sets the hole points); string_tension: per string [N] (strung modes);
-    damping_ratio: modal damping of every elastic mode [-]; element_size: beam element
+    damping_ratio: modal damping of every elastic mode [-] (default 0.6 %, typical of carbon
+    frames; not in the reference); element_size: beam element
     length target [m].
     """
 
@@ -154,6 +156,12 @@ class RacketSpec:
         hw = self.head.section_width
         if self.head_width <= 4 * hw:
             raise SpecError(f"racket.head_width = {self.head_width!r}: allowed > 4 x head.section_width = {4 * hw:.4g} m")
+        a, b = (self.head_width - hw) / 2, (self.head_length - hw) / 2
+        phi = math.pi - math.radians(self.throat_angle)   # polar angle of the +x arm junction, from 12 o'clock
+        r = 1.0 / math.hypot(math.sin(phi) / a, math.cos(phi) / b)
+        if r * math.cos(phi) <= self.butt_y + self.handle_length + self.shaft_length + 0.01:
+            raise SpecError(f"racket.throat_angle = {self.throat_angle!r}: the arms would meet the hoop below the "
+                            f"shaft; allowed a larger angle (deg) or a shorter handle_length + shaft_length (m)")
         lead = tuple(_lead_from(x, i) for i, x in enumerate(self.lead))
         s(self, "lead", tuple(t.validate(i) for i, t in enumerate(lead)))
         s(self, "dampener_y", check_range("racket.dampener_y", self.dampener_y, -self.head_length / 2 + hw,
