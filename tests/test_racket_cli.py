@@ -20,6 +20,7 @@ def test_racket_props_json_and_files(capsys, tmp_path):
     assert out["properties"]["mass_g"] == pytest.approx(348.0, rel=1e-4)
     assert out["first_frequency_hz"] == pytest.approx(134.0, rel=1e-3)
     assert len(out["modes"]["free"]["frequency_hz"]) == 4
+    assert out["itf_rules"]["legal"] is True
     assert (tmp_path / "itf-carbon_props.json").is_file()
     assert (tmp_path / "itf-carbon_free_modes.png").stat().st_size > 1000
 
@@ -60,3 +61,12 @@ def test_bad_toml_field_exits_2(tmp_path):
     p = subprocess.run([sys.executable, "-m", "tennis.cli", "racket-props", "--racket", str(path)],
                        capture_output=True, text=True)
     assert p.returncode == 2 and "racket.head.density" in p.stderr and "kg/m^3" in p.stderr
+
+
+def test_oversized_racket_breaks_the_itf_rules():
+    from tennis.presets.rackets import ITF_CARBON
+    from tennis.racket.report import itf_rules
+
+    assert not itf_rules(ITF_CARBON.replace(length=0.76))["length"]
+    assert not itf_rules(ITF_CARBON.replace(head_length=0.42, length=0.74))["strung_surface"]
+    assert itf_rules(ITF_CARBON)["legal"]

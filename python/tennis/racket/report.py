@@ -10,6 +10,23 @@ from tennis.racket.properties import properties_of
 from tennis.spec.racket import RacketSpec, racket_hash
 
 
+#: [itf.racket] (reference thesis): the rules' largest length, width and strung surface (length x width) [m].
+ITF_MAX_LENGTH = 0.737
+ITF_MAX_WIDTH = 0.317
+ITF_MAX_SURFACE = (0.394, 0.292)
+
+
+def itf_rules(spec: RacketSpec) -> dict:
+    """Whether the racket's size is within the ITF rules ([itf.racket]); the strung surface is the hole span."""
+    from tennis.mesh.frame import hole_points
+
+    holes = hole_points(spec)[0]
+    surface = (float(holes[:, 1].max() - holes[:, 1].min()), float(holes[:, 0].max() - holes[:, 0].min()))
+    ok = {"length": spec.length <= ITF_MAX_LENGTH, "width": spec.head_width <= ITF_MAX_WIDTH,
+          "strung_surface": surface[0] <= ITF_MAX_SURFACE[0] and surface[1] <= ITF_MAX_SURFACE[1]}
+    return {**ok, "legal": all(ok.values()), "strung_surface_m": list(surface)}
+
+
 def _modes(ms: ModeSet) -> dict:
     return {"frequency_hz": [float(f) for f in ms.mode_frequency], "kind": list(ms.mode_kind),
             "nodes_from_butt_m": [list(n) for n in ms.mode_nodes], "first_frequency_hz": ms.first_frequency}
@@ -37,5 +54,6 @@ def racket_report(spec: RacketSpec, *, modes: int = 6, clamp_length: float = CLA
         "rigid_mode_frequency_hz": [float(f) for f in sets["free"].rigid_frequency],
         "clamp_length_m": clamp_length, "string_tension_n": spec.string_tension,
         "damping_ratio": spec.damping_ratio,
+        "itf_rules": itf_rules(spec),
     }
     return report, sets
