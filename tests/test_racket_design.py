@@ -66,3 +66,11 @@ def test_bad_targets_and_knobs_are_refused():
         design(presets.ITF_CARBON, {"weight": 0.3})
     with pytest.raises(SpecError, match="unknown design knob"):
         design(presets.ITF_CARBON, {"mass": 0.3}, knobs=("paint",))
+
+
+@pytest.mark.parametrize("name", list(presets.VARIANT_TARGETS))
+def test_stored_variants_are_the_fit_from_itf_carbon(name):
+    r = design(presets.ITF_CARBON, presets.VARIANT_TARGETS[name], tolerance=1e-7)
+    assert r.converged
+    for k, v in r.knob_fitted.items():
+        assert v == pytest.approx(_knob(presets.RACKET_PRESETS[name], k), rel=1e-3, abs=1e-5), k

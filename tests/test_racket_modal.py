@@ -81,3 +81,14 @@ def test_tip_stiffness_scales_with_the_section_factor():
     k1 = tip_stiffness(ITF_CARBON)
     k2 = tip_stiffness(ITF_CARBON.replace(section_factor=2 * ITF_CARBON.section_factor))
     assert 1.9 < k2 / k1 <= 2.0
+
+
+def test_export_has_every_array_the_impact_solver_takes(free):
+    e = free.export(hand_from_butt=0.07)
+    n, h = len(free.mode_frequency), len(free.mesh.hole_x)
+    assert e["hole_shape"].shape == (n, h, 6) and e["hand_shape"].shape == (n, 1, 6)
+    assert e["hand_x_m"][0, 1] == pytest.approx(ITF_CARBON.butt_y + 0.07)
+    assert e["rigid_inertia_kgm2"].shape == (3, 3) and float(e["rigid_mass_kg"]) == pytest.approx(0.348, rel=1e-4)
+    # the first mode moves the tip more than the hand (which sits near its handle node)
+    tip = free.shape_at([free.mesh.node_x[free.mesh.tip_node]])
+    assert abs(tip[0, 0, 2]) > 2 * abs(e["hand_shape"][0, 0, 2])

@@ -228,9 +228,8 @@ def design(base: RacketSpec, targets: dict, *, knobs=None, strung: bool = False,
         if _norm(rn) >= _norm(r) * (1 - 1e-9):
             break
         x, r, model, mode = xn, rn, mn, moden
-    spec = set_knobs(base, dict(zip(knobs, x)))
-    if name is not None or source is not None:
-        spec = dataclasses.replace(spec, name=name or spec.name, source=source or spec.source)
+    spec = dataclasses.replace(set_knobs(base, dict(zip(knobs, x))), name=name or f"{base.name}-design",
+                               source=source or f"{base.name} fitted by tennis racket-design to {dict(targets)}")
     achieved = dict(zip(names, (float(v) for v in (r + 1.0) * t)))
     return DesignResult(spec=spec, target=dict(targets), achieved=achieved,
                         error={n: float(e) for n, e in zip(names, r)},
@@ -243,7 +242,8 @@ def fit_presets(*, tolerance: float = 1e-7) -> dict[str, DesignResult]:
     tennis.presets.rackets come from here."""
     from tennis.presets import rackets as p
 
-    itf = design(p.ITF_CARBON_START, p.ITF_TARGETS, knobs=p.ITF_KNOBS, tolerance=tolerance, name="itf-carbon")
+    itf = design(p.ITF_CARBON_START, p.ITF_TARGETS, knobs=p.ITF_KNOBS, tolerance=tolerance, name="itf-carbon",
+                 source=p.ITF_CARBON.source)
     out = {"itf-carbon": itf}
     for name, targets in p.VARIANT_TARGETS.items():
         out[name] = design(p.ITF_CARBON, targets, tolerance=tolerance, name=name)

@@ -78,6 +78,22 @@ class ModeSet:
         """Modal damping ratio [-], shape (n,)."""
         return np.full(len(self.mode_frequency), self.damping_ratio)
 
+    def handle_point(self, from_butt: float) -> np.ndarray:
+        """The point on the long axis ``from_butt`` [m] from the butt, shape (3,) [m]."""
+        return self.mesh.node_x[self.mesh.butt_node] + np.array([0.0, from_butt, 0.0])
+
+    def export(self, *, hand_from_butt: float = 0.07) -> dict:
+        """What the impact solver takes, as arrays (key names carry the unit): mode_frequency_hz (n,),
+        mode_damping_ratio (n,), hole_x_m (h, 3), hole_shape (n, h, 6) and hand_shape (n, 1, 6) in the
+        mass-normalised units above, hand_x_m (1, 3), rigid_mass_kg (), rigid_com_m (3,),
+        rigid_inertia_kgm2 (3, 3) about the COM."""
+        hand = self.handle_point(hand_from_butt)[None, :]
+        return {"mode_frequency_hz": self.mode_frequency.copy(), "mode_damping_ratio": self.mode_damping_ratio,
+                "hole_x_m": self.mesh.hole_x.copy(), "hole_shape": self.hole_shapes(),
+                "hand_x_m": hand, "hand_shape": self.shape_at(hand, part="handle"),
+                "rigid_mass_kg": np.array(self.rigid.mass), "rigid_com_m": self.rigid.com.copy(),
+                "rigid_inertia_kgm2": self.rigid.inertia.copy()}
+
 
 def modal_analysis(spec: RacketSpec, *, mount: str = "free", count: int = 6, clamp_length: float = CLAMP_LENGTH,
                    element_size: float | None = None, model: FrameModel | None = None) -> ModeSet:
