@@ -98,6 +98,9 @@ def cmd_racket_design(a) -> int:
         out.mkdir(parents=True, exist_ok=True)
         _write(out / f"{r.spec.name}.toml", racket_to_toml(r.spec))
         _write(out / f"{r.spec.name}_design.json", json.dumps(rep, indent=2))
+    if not r.converged:
+        print(f"note: the targets were not all reached (largest error {100 * max(map(abs, r.error.values())):.3g} %); "
+              "try more knobs (--knobs) or fewer targets", file=sys.stderr)
     if a.json:
         print(json.dumps(rep, indent=2))
     else:
