@@ -4,9 +4,9 @@
 //! RAYON_NUM_THREADS is set.
 
 use criterion::{criterion_group, criterion_main, Criterion};
-use fe_core::element::solid::{SolidBuffers, SolidOptions};
+use fe_core::element::solid::SolidOptions;
 use fe_core::fixtures::{launch, BallFixture};
-use fe_core::solver::forces::{evaluate, Forces};
+use fe_core::solver::forces::{evaluate, Buffers, Forces};
 use fe_core::solver::{relax, run, RelaxOptions, RunOptions};
 use fe_core::{State, Vec3};
 
@@ -20,7 +20,7 @@ fn inflated() -> (fe_core::Model, Vec<Vec3>) {
 fn bench_solid_pass(c: &mut Criterion) {
     let (model, x) = inflated();
     let mut st = launch(&model, x, Vec3::new(0.0, 0.0, -30.0), Vec3::zeros());
-    let mut buffers = SolidBuffers::new(&model);
+    let mut buffers = Buffers::new(&model);
     let mut forces = Forces::new(model.node_count());
     let dx = vec![Vec3::zeros(); model.node_count()];
     let mut g = c.benchmark_group("passes");

@@ -86,6 +86,7 @@ impl BallFixture {
                 friction: self.friction,
                 penalty_scale: 0.1,
             }),
+            ..Default::default()
         };
         // densities that give the measured part masses on this mesh
         let probe = Model::new(input.clone()).expect("fixture ball compiles");

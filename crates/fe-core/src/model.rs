@@ -1,7 +1,10 @@
 //! The immutable, compiled model: geometry, connectivity, parts and their
 //! materials, masses, the enclosed gas and the contact surfaces.
 
+use crate::contact::ball_string::{BallStringContact, BallStringInput};
 use crate::contact::plane::PlaneContact;
+use crate::contact::string_string::{StringContact, StringContactInput};
+use crate::element::cable::{CableInput, Cables};
 use crate::element::hex8::HexReference;
 use crate::error::ModelError;
 use crate::gas::Gas;
@@ -48,6 +51,16 @@ pub struct ModelInput {
     pub parts: Vec<Part>,
     pub gas: Option<crate::gas::GasInput>,
     pub plane: Option<crate::contact::plane::PlaneInput>,
+    /// Strings: tension-only cable elements.
+    pub cables: Option<CableInput>,
+    /// Nodes held in place (string ends on a fixed mount or a clamped rigid frame).
+    pub fixed_nodes: Vec<u32>,
+    /// Constant external forces [N] on nodes (node, force).
+    pub node_load: Vec<(u32, Vec3)>,
+    /// Contact where mains cross crosses.
+    pub string_contact: Option<StringContactInput>,
+    /// Contact between the ball's outer surface and the strings.
+    pub ball_string: Option<BallStringInput>,
 }
 
 /// The compiled model. Built once, shared read-only by every pass.
@@ -70,6 +83,18 @@ pub struct Model {
     pub parts: Vec<Part>,
     pub gas: Option<Gas>,
     pub plane: Option<PlaneContact>,
+    pub cables: Option<Cables>,
+    /// Whether each node is held in place, one per node.
+    pub node_fixed: Vec<bool>,
+    /// The held nodes, ascending.
+    pub fixed_nodes: Vec<u32>,
+    /// Constant external forces [N] on nodes (node, force).
+    pub node_load: Vec<(u32, Vec3)>,
+    pub string_contact: Option<StringContact>,
+    pub ball_string: Option<BallStringContact>,
+    /// Nodes of the solid elements (the ball), ascending: its centre of mass,
+    /// spin and extent are taken over them (over every node when there are none).
+    pub body_nodes: Vec<u32>,
 }
 
 fn err<T>(msg: String) -> Result<T, ModelError> {
@@ -137,8 +162,9 @@ impl Model {
     /// Compile and validate. Lumped masses are ρV₀/8 per element node.
     pub fn new(input: ModelInput) -> Result<Self, ModelError> {
         let n = input.node_x.len();
-        if n == 0 || input.hex_nodes.is_empty() {
-            return err("model has no nodes or no hexahedra".into());
+        let cable_count = input.cables.as_ref().map_or(0, |c| c.cable_nodes.len());
+        if n == 0 || (input.hex_nodes.is_empty() && cable_count == 0) {
+            return err("model has no nodes, or neither hexahedra nor cable elements".into());
         }
         if input.hex_part.len() != input.hex_nodes.len() {
             return err(format!(
@@ -174,9 +200,46 @@ impl Model {
             }
             hex_ref.push(r);
         }
+        let cables = match input.cables {
+            Some(c) => Some(Cables::new(c, n)?),
+            None => None,
+        };
+        if let Some(c) = &cables {
+            c.add_mass(&mut node_mass);
+        }
         if let Some(i) = node_mass.iter().position(|m| *m <= 0.0) {
             return err(format!("node {i} belongs to no element (zero mass)"));
         }
+        let mut node_fixed = vec![false; n];
+        for &i in &input.fixed_nodes {
+            if i as usize >= n {
+                return err(format!("fixed_nodes names node {i}, but there are {n} nodes"));
+            }
+            node_fixed[i as usize] = true;
+        }
+        let fixed_nodes: Vec<u32> = (0..n as u32).filter(|&i| node_fixed[i as usize]).collect();
+        for (i, f) in &input.node_load {
+            if *i as usize >= n || !(f.x.is_finite() && f.y.is_finite() && f.z.is_finite()) {
+                return err(format!("node_load on node {i}: needs a node below {n} and a finite force [N]"));
+            }
+        }
+        let string_contact = match (input.string_contact, &cables) {
+            (Some(sc), Some(c)) => Some(StringContact::new(sc, c, &node_mass)?),
+            (Some(_), None) => return err("string_contact needs cables (strings)".into()),
+            (None, _) => None,
+        };
+        let ball_string = match (input.ball_string, &cables) {
+            (Some(bs), Some(c)) => Some(BallStringContact::new(bs, c, &input.node_x, &node_mass)?),
+            (Some(_), None) => return err("ball_string contact needs cables (strings)".into()),
+            (None, _) => None,
+        };
+        let mut in_body = vec![false; n];
+        for nodes in &input.hex_nodes {
+            for &i in nodes {
+                in_body[i as usize] = true;
+            }
+        }
+        let body_nodes: Vec<u32> = (0..n as u32).filter(|&i| in_body[i as usize] || input.hex_nodes.is_empty()).collect();
         let mut count = vec![0usize; n + 1];
         for nodes in &input.hex_nodes {
             for &i in nodes {
@@ -213,6 +276,13 @@ impl Model {
             parts: input.parts,
             gas,
             plane,
+            cables,
+            node_fixed,
+            fixed_nodes,
+            node_load: input.node_load,
+            string_contact,
+            ball_string,
+            body_nodes,
         })
     }
 
@@ -227,5 +297,14 @@ impl Model {
     /// Total mass [kg].
     pub fn mass(&self) -> f64 {
         self.node_mass.iter().sum()
+    }
+
+    /// Mass of the body nodes (the ball) [kg].
+    pub fn body_mass(&self) -> f64 {
+        self.body_nodes.iter().map(|&i| self.node_mass[i as usize]).sum()
+    }
+
+    pub fn cable_count(&self) -> usize {
+        self.cables.as_ref().map_or(0, |c| c.element_count())
     }
 }

@@ -8,11 +8,17 @@ use crate::Vec3;
 pub struct History {
     /// Output times [s].
     pub time: Vec<f64>,
-    /// Normal contact force on the surface [N].
+    /// Normal contact force on the surface (plane or string-bed) [N].
     pub normal_force: Vec<f64>,
-    /// Friction force the surface exerts on the ball [N], per output time.
+    /// Tangential force the surface exerts on the ball [N], per output time.
     pub tangential_force: Vec<Vec3>,
-    /// Centre-of-mass position [m].
+    /// Largest string-node displacement against the contact normal [m] (0 without strings).
+    pub bed_deflection: Vec<f64>,
+    /// Largest rise of a string's mean tension over its start value [N].
+    pub string_tension_change: Vec<f64>,
+    /// Force the strings exert on the fixed nodes (the frame) [N].
+    pub frame_force: Vec<Vec3>,
+    /// Centre-of-mass position of the ball [m].
     pub com_x: Vec<Vec3>,
     /// Centre-of-mass velocity [m/s].
     pub com_v: Vec<Vec3>,
@@ -36,6 +42,9 @@ pub struct Sample {
     pub time: f64,
     pub normal_force: f64,
     pub tangential_force: Vec3,
+    pub bed_deflection: f64,
+    pub string_tension_change: f64,
+    pub frame_force: Vec3,
     pub com_x: Vec3,
     pub com_v: Vec3,
     pub omega: Vec3,
@@ -52,6 +61,9 @@ impl History {
         self.time.push(s.time);
         self.normal_force.push(s.normal_force);
         self.tangential_force.push(s.tangential_force);
+        self.bed_deflection.push(s.bed_deflection);
+        self.string_tension_change.push(s.string_tension_change);
+        self.frame_force.push(s.frame_force);
         self.com_x.push(s.com_x);
         self.com_v.push(s.com_v);
         self.omega.push(s.omega);

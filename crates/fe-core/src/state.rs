@@ -1,7 +1,9 @@
 //! The mutable state of a run: kinematics, history variables, contact history,
 //! energy accounts and time.
 
+use crate::contact::ball_string::BallStringState;
 use crate::contact::plane::PlaneState;
+use crate::contact::string_string::StringContactState;
 use crate::material::PRONY_MAX_TERMS;
 use crate::model::Model;
 use crate::{Mat3, Vec3};
@@ -75,6 +77,10 @@ pub struct State {
     pub hex_history: Vec<HexHistory>,
     /// Plane-contact history, when the model has a plane.
     pub plane: Option<PlaneState>,
+    /// String–string contact candidates and history, when the model has strings in contact.
+    pub string_contact: Option<StringContactState>,
+    /// Ball–string contact candidates and history (set up at the start of a run).
+    pub ball_string: Option<BallStringState>,
     pub energy: Energy,
 }
 
@@ -88,6 +94,8 @@ impl State {
             node_v: vec![Vec3::zeros(); model.node_count()],
             hex_history: vec![HexHistory::default(); model.hex_count()],
             plane: None,
+            string_contact: model.string_contact.as_ref().map(StringContactState::new),
+            ball_string: None,
             energy: Energy::default(),
         }
     }
@@ -106,25 +114,28 @@ impl State {
         s
     }
 
-    /// Centre-of-mass position [m] and velocity [m/s].
+    /// Centre-of-mass position [m] and velocity [m/s] of the body (the ball).
     pub fn centre_of_mass(&self, model: &Model) -> (Vec3, Vec3) {
-        let m = model.mass();
+        let mut m = 0.0;
         let mut cx = Vec3::zeros();
         let mut cv = Vec3::zeros();
-        for ((x, v), &mi) in self.node_x.iter().zip(&self.node_v).zip(&model.node_mass) {
-            cx += x * mi;
-            cv += v * mi;
+        for &i in &model.body_nodes {
+            let (i, mi) = (i as usize, model.node_mass[i as usize]);
+            cx += self.node_x[i] * mi;
+            cv += self.node_v[i] * mi;
+            m += mi;
         }
         (cx / m, cv / m)
     }
 
-    /// Rigid-body angular velocity [rad/s] from angular momentum about the centre
+    /// Rigid-body angular velocity [rad/s] of the body from angular momentum about the centre
     /// of mass and the current inertia tensor: ω = I⁻¹L, free of vibration.
     pub fn angular_velocity(&self, model: &Model) -> Vec3 {
         let (cx, cv) = self.centre_of_mass(model);
         let mut l = Vec3::zeros();
         let mut inertia = Mat3::zeros();
-        for ((x, v), &mi) in self.node_x.iter().zip(&self.node_v).zip(&model.node_mass) {
+        for &i in &model.body_nodes {
+            let (x, v, mi) = (self.node_x[i as usize], self.node_v[i as usize], model.node_mass[i as usize]);
             let r = x - cx;
             l += r.cross(&(v - cv)) * mi;
             inertia += (Mat3::identity() * r.norm_squared() - r * r.transpose()) * mi;

@@ -1,12 +1,12 @@
 //! Physical invariants of the assembled ball: rigid motion, patch test, energy
 //! balance, determinism across thread counts, and the watchdog's diagnoses.
 
-use fe_core::element::solid::{SolidBuffers, SolidOptions};
+use fe_core::element::solid::SolidOptions;
 use fe_core::error::DivergenceKind;
 use fe_core::fixtures::{launch, rubber, BallFixture};
 use fe_core::material::Material;
 use fe_core::model::{Model, ModelInput, Part};
-use fe_core::solver::forces::{evaluate, Forces};
+use fe_core::solver::forces::{evaluate, Buffers, Forces};
 use fe_core::solver::{relax, run, RelaxOptions, RunOptions};
 use fe_core::{Mat3, State, Vec3};
 
@@ -16,7 +16,7 @@ fn solid_forces_at(model: &Model, x: Vec<Vec3>, relaxed: Option<&[Vec3]>) -> Vec
         None => State::new(model),
     };
     s.node_x = x;
-    let mut b = SolidBuffers::new(model);
+    let mut b = Buffers::new(model);
     let mut f = Forces::new(model.node_count());
     let dx = vec![Vec3::zeros(); model.node_count()];
     evaluate(model, &mut s, &mut b, &mut f, &dx, SolidOptions { dt: 1e-6, viscoelastic: true }).unwrap();
@@ -84,7 +84,7 @@ fn patch_test_on_a_distorted_block() {
         }
     }
     let part = Part { name: "block".into(), density: 1200.0, material: rubber(0.0), hourglass_coef: 0.1, bulk_linear: 0.0, bulk_quadratic: 0.0 };
-    let model = Model::new(ModelInput { node_x: node_x.clone(), hex_nodes: hex_nodes.clone(), hex_part: vec![0; 8], parts: vec![part], gas: None, plane: None }).unwrap();
+    let model = Model::new(ModelInput { node_x: node_x.clone(), hex_nodes: hex_nodes.clone(), hex_part: vec![0; 8], parts: vec![part], gas: None, plane: None, ..Default::default() }).unwrap();
     let a = Mat3::new(1.05, 0.02, 0.0, -0.01, 0.97, 0.03, 0.0, 0.01, 1.02);
     let moved: Vec<Vec3> = node_x.iter().map(|x| a * x).collect();
     let f = solid_forces_at(&model, moved.clone(), None);

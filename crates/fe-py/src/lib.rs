@@ -8,7 +8,10 @@ use pyo3::exceptions::{PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
 
+use fe_core::contact::ball_string::BallStringInput;
 use fe_core::contact::plane::PlaneInput;
+use fe_core::contact::string_string::StringContactInput;
+use fe_core::element::cable::{cable_kernel, CableInput, StringFamily, StringInput};
 use fe_core::gas::GasInput;
 use fe_core::material::{Foam, Material, Ogden, Prony};
 use fe_core::mesh::sphere::sphere_shell;
@@ -77,6 +80,57 @@ fn quads(a: &PyReadonlyArray2<u32>, field: &str) -> PyResult<Vec<[u32; 4]>> {
     Ok(a.rows().into_iter().map(|r| [r[0], r[1], r[2], r[3]]).collect())
 }
 
+fn cables_from(d: &Bound<'_, PyDict>) -> PyResult<CableInput> {
+    let nodes: PyReadonlyArray2<u32> = get(d, "cable_nodes")?;
+    let nodes = nodes.as_array();
+    if nodes.ncols() != 2 {
+        return Err(PyValueError::new_err("cables cable_nodes must have shape (m, 2)"));
+    }
+    let string: PyReadonlyArray1<u32> = get(d, "cable_string")?;
+    let rest: PyReadonlyArray1<f64> = get(d, "cable_rest_length")?;
+    let list: Bound<'_, PyList> = get(d, "strings")?;
+    let mut strings = Vec::new();
+    for item in list.iter() {
+        let s = item.cast::<PyDict>()?;
+        let family: String = get(s, "family")?;
+        let family = match family.as_str() {
+            "main" => StringFamily::Main,
+            "cross" => StringFamily::Cross,
+            other => return Err(PyValueError::new_err(format!("string family '{other}': allowed 'main' or 'cross'"))),
+        };
+        strings.push(StringInput { name: get(s, "name")?, family, diameter: get(s, "diameter")?, density: get(s, "density")?, modulus: get(s, "modulus")? });
+    }
+    Ok(CableInput {
+        cable_nodes: nodes.rows().into_iter().map(|r| [r[0], r[1]]).collect(),
+        cable_string: string.as_array().to_vec(),
+        cable_rest_length: rest.as_array().to_vec(),
+        strings,
+    })
+}
+
+fn ball_string_from(d: &Bound<'_, PyDict>) -> PyResult<BallStringInput> {
+    let nodes: PyReadonlyArray1<u32> = get(d, "ball_nodes")?;
+    let faces: PyReadonlyArray2<u32> = get(d, "ball_faces")?;
+    Ok(BallStringInput {
+        ball_nodes: nodes.as_array().to_vec(),
+        ball_faces: quads(&faces, "ball_string ball_faces")?,
+        friction: get(d, "friction")?,
+        penalty_scale: get_or(d, "penalty_scale", 0.1)?,
+        points_per_element: get_or(d, "points_per_element", 4usize)?,
+    })
+}
+
+fn node_load_from(d: &Bound<'_, PyDict>) -> PyResult<Vec<(u32, Vec3)>> {
+    let nodes: PyReadonlyArray1<u32> = get(d, "nodes")?;
+    let forces: PyReadonlyArray2<f64> = get(d, "forces")?;
+    let f = vec3s(&forces, "node_load forces")?;
+    let nodes = nodes.as_array().to_vec();
+    if f.len() != nodes.len() {
+        return Err(PyValueError::new_err(format!("node_load has {} nodes but {} forces", nodes.len(), f.len())));
+    }
+    Ok(nodes.into_iter().zip(f).collect())
+}
+
 /// The compiled model (immutable).
 #[pyclass(frozen, module = "tennis._core")]
 struct Model {
@@ -99,10 +153,19 @@ fn simulation_error(e: fe_core::SimulationError) -> PyErr {
 impl Model {
     /// Compile a model.
     ///
-    /// node_x: reference positions [m], shape (n, 3); hex_nodes: (e, 8) uint32;
-    /// hex_part: (e,) uint32; parts: list of dicts; gas, plane: dicts or None.
+    /// node_x: reference positions [m], shape (n, 3); hex_nodes: (e, 8) uint32
+    /// (may be (0, 8) for strings only); hex_part: (e,) uint32; parts: list of dicts;
+    /// gas, plane: dicts or None. Strings (all optional): cables = dict(cable_nodes (m, 2)
+    /// uint32, cable_string (m,) uint32, cable_rest_length (m,) [m], strings = list of
+    /// dict(name, family "main"|"cross", diameter [m], density [kg/m^3], modulus [Pa]));
+    /// fixed_nodes: (k,) uint32 nodes held in place; node_load: dict(nodes (k,) uint32,
+    /// forces (k, 3) [N]); string_contact: dict(friction [-], penalty_scale [-]);
+    /// ball_string: dict(ball_nodes (s,), ball_faces (f, 4), friction [-], penalty_scale [-],
+    /// points_per_element).
     #[new]
-    #[pyo3(signature = (*, node_x, hex_nodes, hex_part, parts, gas=None, plane=None))]
+    #[pyo3(signature = (*, node_x, hex_nodes, hex_part, parts, gas=None, plane=None, cables=None, fixed_nodes=None,
+                        node_load=None, string_contact=None, ball_string=None))]
+    #[allow(clippy::too_many_arguments)]
     fn new(
         node_x: PyReadonlyArray2<f64>,
         hex_nodes: PyReadonlyArray2<u32>,
@@ -110,6 +173,11 @@ impl Model {
         parts: &Bound<'_, PyList>,
         gas: Option<&Bound<'_, PyDict>>,
         plane: Option<&Bound<'_, PyDict>>,
+        cables: Option<&Bound<'_, PyDict>>,
+        fixed_nodes: Option<PyReadonlyArray1<u32>>,
+        node_load: Option<&Bound<'_, PyDict>>,
+        string_contact: Option<&Bound<'_, PyDict>>,
+        ball_string: Option<&Bound<'_, PyDict>>,
     ) -> PyResult<Self> {
         let hn = hex_nodes.as_array();
         if hn.ncols() != 8 {
@@ -154,6 +222,14 @@ impl Model {
             parts: part_list,
             gas,
             plane,
+            cables: cables.map(cables_from).transpose()?,
+            fixed_nodes: fixed_nodes.map(|a| a.as_array().to_vec()).unwrap_or_default(),
+            node_load: node_load.map(node_load_from).transpose()?.unwrap_or_default(),
+            string_contact: match string_contact {
+                Some(d) => Some(StringContactInput { friction: get(d, "friction")?, penalty_scale: get_or(d, "penalty_scale", 0.25)? }),
+                None => None,
+            },
+            ball_string: ball_string.map(ball_string_from).transpose()?,
         };
         CoreModel::new(input).map(|inner| Self { inner }).map_err(|e| PyValueError::new_err(e.0))
     }
@@ -170,23 +246,81 @@ impl Model {
         Array1::from_iter(self.inner.hex_ref.iter().map(|r| r.volume)).into_pyarray(py)
     }
 
+    /// Axial force of every cable element at positions `node_x` [m] (n, 3):
+    /// (element tension [N] (m,), mean tension of each string [N] (strings,)).
+    fn string_tensions<'py>(&self, py: Python<'py>, node_x: PyReadonlyArray2<f64>) -> PyResult<(Bound<'py, numpy::PyArray1<f64>>, Bound<'py, numpy::PyArray1<f64>>)> {
+        let x = vec3s(&node_x, "node_x")?;
+        let Some(c) = &self.inner.cables else {
+            return Err(PyValueError::new_err("the model has no strings"));
+        };
+        if x.len() != self.inner.node_count() {
+            return Err(PyValueError::new_err(format!("node_x needs {} rows", self.inner.node_count())));
+        }
+        let tension: Vec<f64> = (0..c.element_count())
+            .map(|e| {
+                let [i, j] = c.cable_nodes[e];
+                let s = &c.strings[c.cable_string[e] as usize];
+                cable_kernel(x[i as usize], x[j as usize], c.cable_rest_length[e], s.modulus * s.area()).0
+            })
+            .collect();
+        let per_string: Vec<f64> = (0..c.strings.len())
+            .map(|s| {
+                let r = c.string_start[s]..c.string_start[s + 1];
+                let n = r.len().max(1) as f64;
+                tension[r].iter().sum::<f64>() / n
+            })
+            .collect();
+        Ok((Array1::from(tension).into_pyarray(py), Array1::from(per_string).into_pyarray(py)))
+    }
+
+    /// Stable step of the unstretched strings [s] (infinite without strings).
+    #[getter]
+    fn string_step(&self) -> f64 {
+        self.inner.cables.as_ref().map_or(f64::INFINITY, |c| c.rest_step())
+    }
+
     /// Enclosed gas volume of the stress-free mesh [m³] (0 without gas).
     #[getter]
     fn gas_volume_unloaded(&self) -> f64 {
         self.inner.gas.as_ref().map_or(0.0, |g| g.volume_unloaded)
     }
 
-    /// Relax to static equilibrium from the reference shape (ball inflation).
+    /// Relax to static equilibrium (ball inflation, string-bed settling, a quasi-static
+    /// push) from the reference shape, or from `node_x` [m] (n, 3) when given.
     /// Returns (node_x [m] (n, 3), report dict).
-    #[pyo3(signature = (*, tolerance=1e-5, max_steps=200_000, threads=0))]
-    fn relax<'py>(&self, py: Python<'py>, tolerance: f64, max_steps: usize, threads: usize) -> PyResult<(Bound<'py, numpy::PyArray2<f64>>, Bound<'py, PyDict>)> {
+    #[pyo3(signature = (*, node_x=None, tolerance=1e-5, max_steps=200_000, dt_scale=0.5, threads=0))]
+    fn relax<'py>(
+        &self,
+        py: Python<'py>,
+        node_x: Option<PyReadonlyArray2<f64>>,
+        tolerance: f64,
+        max_steps: usize,
+        dt_scale: f64,
+        threads: usize,
+    ) -> PyResult<(Bound<'py, numpy::PyArray2<f64>>, Bound<'py, PyDict>)> {
         let pool = thread_pool(threads)?;
         let model = &self.inner;
+        let start = match node_x {
+            Some(a) => {
+                let x = vec3s(&a, "node_x")?;
+                if x.len() != model.node_count() {
+                    return Err(PyValueError::new_err(format!("node_x needs {} rows", model.node_count())));
+                }
+                Some(x)
+            }
+            None => None,
+        };
+        if !(dt_scale > 0.0 && dt_scale <= 1.0) {
+            return Err(PyValueError::new_err(format!("dt_scale = {dt_scale}: allowed (0, 1] (fraction of the stable step)")));
+        }
         let (state, report) = py
             .detach(|| {
                 pool.install(|| {
-                    let mut s = State::new(model);
-                    relax(model, &mut s, &RelaxOptions { tolerance, max_steps, ..Default::default() }).map(|r| (s, r))
+                    let mut s = match start {
+                        Some(x) => State::relaxed_at(model, x),
+                        None => State::new(model),
+                    };
+                    relax(model, &mut s, &RelaxOptions { tolerance, max_steps, dt_scale }).map(|r| (s, r))
                 })
             })
             .map_err(simulation_error)?;
@@ -275,7 +409,18 @@ impl Model {
         d.set_item("energy_error", out.energy_error)?;
         d.set_item("hourglass_ratio", out.hourglass_ratio)?;
         d.set_item("wall_time", wall)?;
-        d.set_item("pass_seconds", out.pass_seconds.to_vec())?;
+        let passes = PyDict::new(py);
+        for (name, t) in ["solid", "strings", "gas_loads", "contact", "integrate"].iter().zip(out.pass_seconds) {
+            passes.set_item(name, t)?;
+        }
+        d.set_item("pass_seconds", passes)?;
+        d.set_item("bed_deflection", col(&|i| h.bed_deflection[i]).into_pyarray(py))?;
+        d.set_item("string_tension_change", col(&|i| h.string_tension_change[i]).into_pyarray(py))?;
+        d.set_item("frame_force", to_array2(&h.frame_force).into_pyarray(py))?;
+        d.set_item("string_tension_start", Array1::from(out.string_tension_start.clone()).into_pyarray(py))?;
+        d.set_item("string_tension_peak_change", Array1::from(out.string_tension_peak_change.clone()).into_pyarray(py))?;
+        d.set_item("broad_phase_builds", out.broad_phase_builds)?;
+        d.set_item("broad_phase_regrowths", out.broad_phase_regrowths)?;
         d.set_item("threads", pool.current_num_threads())?;
         Ok(d)
     }

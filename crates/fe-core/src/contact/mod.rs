@@ -1,5 +1,10 @@
 //! Contact passes: penalty normal force and Coulomb friction with a tangential
 //! history (elastic stick, slip on the friction cone).
 
+pub mod ball_string;
+pub mod broad_phase;
+pub mod closest;
 pub mod friction;
+pub mod history;
 pub mod plane;
+pub mod string_string;

@@ -1,7 +1,15 @@
-//! The ordered force passes of one step: solid elements → gas → contact.
-//! Each pass writes its own nodal force array so its work is accounted apart.
+//! The ordered force passes of one step: solid elements → strings (cables) →
+//! gas → external loads → contacts (plane, string–string, ball–string).
+//! Each pass writes its own nodal force array so its work is accounted apart,
+//! and each is timed on its own.
 
+use std::time::Instant;
+
+use crate::contact::ball_string::ball_string_forces;
+use crate::contact::history::ContactTotals;
 use crate::contact::plane::{plane_forces, PlaneTotals};
+use crate::contact::string_string::string_string_forces;
+use crate::element::cable::{cable_forces, CableBuffers};
 use crate::element::solid::{solid_forces, Inverted, SolidBuffers, SolidOptions};
 use crate::model::Model;
 use crate::state::State;
@@ -11,36 +19,95 @@ use crate::Vec3;
 #[derive(Debug, Clone)]
 pub struct Forces {
     pub solid: Vec<Vec3>,
+    pub cable: Vec<Vec3>,
     pub gas: Vec<Vec3>,
+    pub load: Vec<Vec3>,
+    /// Plane contact: penalty and friction.
     pub contact: Vec<Vec3>,
     pub friction: Vec<Vec3>,
+    /// String–string contact (normal and friction).
+    pub string_contact: Vec<Vec3>,
+    /// Ball–string contact (normal and friction).
+    pub ball_string: Vec<Vec3>,
 }
 
 impl Forces {
     pub fn new(n: usize) -> Self {
-        Self { solid: vec![Vec3::zeros(); n], gas: vec![Vec3::zeros(); n], contact: vec![Vec3::zeros(); n], friction: vec![Vec3::zeros(); n] }
+        let z = || vec![Vec3::zeros(); n];
+        Self { solid: z(), cable: z(), gas: z(), load: z(), contact: z(), friction: z(), string_contact: z(), ball_string: z() }
     }
 
     /// Sum of every pass at node `i` [N].
     #[inline]
     pub fn total(&self, i: usize) -> Vec3 {
-        self.solid[i] + self.gas[i] + self.contact[i] + self.friction[i]
+        self.solid[i] + self.cable[i] + self.gas[i] + self.load[i] + self.contact[i] + self.friction[i] + self.string_contact[i] + self.ball_string[i]
     }
 }
+
+/// Per-element scratch of the element passes, allocated once per run.
+#[derive(Debug, Clone)]
+pub struct Buffers {
+    pub solid: SolidBuffers,
+    pub cable: CableBuffers,
+}
+
+impl Buffers {
+    pub fn new(model: &Model) -> Self {
+        Self { solid: SolidBuffers::new(model), cable: CableBuffers::new(model.cables.as_ref()) }
+    }
+}
+
+/// The element whose stable step is the smallest.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub enum StepLimiter {
+    #[default]
+    None,
+    Hex(usize),
+    Cable(usize),
+}
+
+/// Wall time [s] of each pass in one evaluation: solid, strings, gas + loads, contact.
+pub type PassClock = [f64; 4];
 
 /// Totals of one evaluation of the passes.
 #[derive(Debug, Clone, Copy, Default)]
 pub struct PassTotals {
     /// Smallest element stable step [s] and the element that sets it.
     pub dt_element: f64,
-    pub dt_element_index: usize,
+    pub dt_element_index: StepLimiter,
     pub strain_energy: f64,
     pub hourglass_energy: f64,
     pub viscous_power: f64,
+    /// Elastic energy of the strings [J].
+    pub cable_energy: f64,
     /// Enclosed gas volume [m³] and gauge pressure [Pa] (0 without gas).
     pub gas_volume: f64,
     pub gas_pressure: f64,
     pub plane: PlaneTotals,
+    pub string_contact: ContactTotals,
+    pub ball_string: ContactTotals,
+    pub clock: PassClock,
+}
+
+impl PassTotals {
+    /// Penalty energy of every contact [J].
+    pub fn penalty_energy(&self) -> f64 {
+        self.plane.penalty_energy + self.string_contact.penalty_energy + self.ball_string.penalty_energy
+    }
+
+    /// Elastic energy in every friction spring [J].
+    pub fn stick_energy(&self) -> f64 {
+        self.plane.stick_energy + self.string_contact.stick_energy + self.ball_string.stick_energy
+    }
+
+    /// Contacts closed on the ball (plane nodes, ball–string contacts).
+    pub fn ball_contacts(&self) -> usize {
+        self.plane.nodes_in_contact + self.ball_string.active
+    }
+}
+
+fn zero(v: &mut [Vec3]) {
+    v.iter_mut().for_each(|f| *f = Vec3::zeros());
 }
 
 /// Evaluate every pass at the state's positions. `dx` is the displacement of
@@ -48,33 +115,68 @@ pub struct PassTotals {
 pub fn evaluate(
     model: &Model,
     state: &mut State,
-    buffers: &mut SolidBuffers,
+    buffers: &mut Buffers,
     forces: &mut Forces,
     dx: &[Vec3],
     opts: SolidOptions,
 ) -> Result<PassTotals, Inverted> {
-    solid_forces(model, &state.node_x, &state.node_v, &mut state.hex_history, buffers, opts, &mut forces.solid)?;
     let mut t = PassTotals { dt_element: f64::INFINITY, ..Default::default() };
+    let clock = Instant::now();
+    if model.hex_count() > 0 {
+        solid_forces(model, &state.node_x, &state.node_v, &mut state.hex_history, &mut buffers.solid, opts, &mut forces.solid)?;
+    }
     // fixed-order reductions keep the totals bit-identical for any thread count
-    for (e, o) in buffers.hex_out.iter().enumerate() {
+    for (e, o) in buffers.solid.hex_out.iter().enumerate() {
         if o.dt < t.dt_element {
             t.dt_element = o.dt;
-            t.dt_element_index = e;
+            t.dt_element_index = StepLimiter::Hex(e);
         }
         t.strain_energy += o.strain_energy;
         t.hourglass_energy += o.hourglass_energy;
         t.viscous_power += o.viscous_power;
     }
-    forces.gas.iter_mut().for_each(|f| *f = Vec3::zeros());
+    t.clock[0] = clock.elapsed().as_secs_f64();
+
+    let clock = Instant::now();
+    if let Some(cables) = &model.cables {
+        cable_forces(cables, &state.node_x, &mut buffers.cable, &mut forces.cable);
+        for (e, o) in buffers.cable.cable_out.iter().enumerate() {
+            if o.dt < t.dt_element {
+                t.dt_element = o.dt;
+                t.dt_element_index = StepLimiter::Cable(e);
+            }
+            t.cable_energy += o.strain_energy;
+        }
+    }
+    t.clock[1] = clock.elapsed().as_secs_f64();
+
+    let clock = Instant::now();
+    zero(&mut forces.gas);
     if let Some(gas) = &model.gas {
         let (v, p) = gas.forces(&state.node_x, &mut forces.gas);
         t.gas_volume = v;
         t.gas_pressure = p;
     }
-    forces.contact.iter_mut().for_each(|f| *f = Vec3::zeros());
-    forces.friction.iter_mut().for_each(|f| *f = Vec3::zeros());
+    zero(&mut forces.load);
+    for &(i, f) in &model.node_load {
+        forces.load[i as usize] += f;
+    }
+    t.clock[2] = clock.elapsed().as_secs_f64();
+
+    let clock = Instant::now();
+    zero(&mut forces.contact);
+    zero(&mut forces.friction);
     if let (Some(plane), Some(ps)) = (&model.plane, state.plane.as_mut()) {
         t.plane = plane_forces(plane, ps, &state.node_x, dx, &mut forces.contact, &mut forces.friction);
     }
+    zero(&mut forces.string_contact);
+    if let (Some(cables), Some(sc), Some(st)) = (&model.cables, &model.string_contact, state.string_contact.as_mut()) {
+        t.string_contact = string_string_forces(cables, sc, st, &state.node_x, dx, &mut forces.string_contact);
+    }
+    zero(&mut forces.ball_string);
+    if let (Some(cables), Some(bs), Some(st)) = (&model.cables, &model.ball_string, state.ball_string.as_mut()) {
+        t.ball_string = ball_string_forces(cables, bs, &model.node_mass, st, &state.node_x, dx, &mut forces.ball_string);
+    }
+    t.clock[3] = clock.elapsed().as_secs_f64();
     Ok(t)
 }

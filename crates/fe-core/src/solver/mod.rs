@@ -11,14 +11,16 @@ pub mod watchdog;
 
 pub use relax::{relax, RelaxOptions, RelaxReport};
 
+use crate::contact::ball_string::BallStringState;
 use crate::contact::plane::PlaneState;
-use crate::element::solid::{SolidBuffers, SolidOptions};
+use crate::element::cable::string_tensions;
+use crate::element::solid::SolidOptions;
 use crate::error::{DivergenceKind, SimulationError};
 use crate::model::Model;
 use crate::probe::{History, Sample};
 use crate::state::State;
 use crate::Vec3;
-use forces::{evaluate, Forces, PassTotals};
+use forces::{evaluate, Buffers, Forces, PassTotals};
 
 /// Options of an impact run.
 #[derive(Debug, Clone, Copy)]
@@ -68,16 +70,36 @@ pub struct RunOutput {
     /// Largest hourglass / internal energy ratio over the run, taken where the
     /// internal energy is above 1 % of its peak [-].
     pub hourglass_ratio: f64,
-    /// Seconds spent in each pass: solid, gas + contact, integration.
-    pub pass_seconds: [f64; 3],
+    /// Seconds spent in each pass: solid (ball), strings (cables), gas + loads,
+    /// contact (plane, string–string, ball–string, broad phase), integration + bookkeeping.
+    pub pass_seconds: [f64; 5],
+    /// Mean tension of each string at the start [N] and its largest rise over the run [N].
+    pub string_tension_start: Vec<f64>,
+    pub string_tension_peak_change: Vec<f64>,
+    /// Contact candidate searches (broad-phase rebuilds) and buffer regrowths.
+    pub broad_phase_builds: usize,
+    pub broad_phase_regrowths: usize,
 }
 
-fn extent_along(x: &[Vec3], n: Vec3) -> f64 {
-    let (lo, hi) = x.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), p| {
-        let d = p.dot(&n);
+/// Extent of the body (the ball) along `n` [m].
+fn extent_along(model: &Model, x: &[Vec3], n: Vec3) -> f64 {
+    let (lo, hi) = model.body_nodes.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), &i| {
+        let d = x[i as usize].dot(&n);
         (lo.min(d), hi.max(d))
     });
     hi - lo
+}
+
+/// Largest displacement of a string node against the normal `n` since `x0` [m].
+fn bed_deflection(model: &Model, x: &[Vec3], x0: &[Vec3], n: Vec3) -> f64 {
+    model.cables.as_ref().map_or(0.0, |c| {
+        c.cable_nodes.iter().flatten().map(|&i| (x0[i as usize] - x[i as usize]).dot(&n)).fold(0.0, f64::max)
+    })
+}
+
+/// Work of the constant loads since `x0` [J].
+fn load_work(model: &Model, x: &[Vec3], x0: &[Vec3]) -> f64 {
+    model.node_load.iter().map(|&(i, f)| f.dot(&(x[i as usize] - x0[i as usize]))).sum()
 }
 
 /// Potentials at the start of the run: energies are reported relative to them,
@@ -87,30 +109,48 @@ struct Accounts {
     gas_start: f64,
     hourglass_start: f64,
     strain_start: f64,
+    cable_start: f64,
+    contact_start: f64,
+    friction_start: f64,
+    x_start: Vec<Vec3>,
+}
+
+/// Friction energy dissipated by every contact so far [J].
+fn friction_dissipated(state: &State) -> f64 {
+    state.plane.as_ref().map_or(0.0, |p| p.dissipated)
+        + state.string_contact.as_ref().map_or(0.0, |s| s.dissipated)
+        + state.ball_string.as_ref().map_or(0.0, |s| s.dissipated)
 }
 
 fn update_energy(model: &Model, state: &mut State, t: &PassTotals, acc: &Accounts, dt: f64) {
+    let dissipated = friction_dissipated(state);
+    let external = load_work(model, &state.node_x, &acc.x_start);
     let e = &mut state.energy;
     e.kinetic = 0.5 * state.node_v.iter().zip(&model.node_mass).map(|(v, m)| m * v.norm_squared()).sum::<f64>();
     e.hourglass = t.hourglass_energy - acc.hourglass_start;
-    e.internal = -acc.work_solid - e.hourglass;
-    e.strain = t.strain_energy - acc.strain_start;
+    let cable = t.cable_energy - acc.cable_start;
+    e.internal = -acc.work_solid - e.hourglass + cable;
+    e.strain = t.strain_energy - acc.strain_start + cable;
     e.viscous += t.viscous_power * dt;
     e.gas = model.gas.as_ref().map_or(0.0, |g| g.potential(t.gas_volume) - acc.gas_start);
-    e.contact = t.plane.penalty_energy;
-    e.friction = state.plane.as_ref().map_or(0.0, |p| p.dissipated) + t.plane.stick_energy;
+    e.contact = t.penalty_energy() - acc.contact_start;
+    e.friction = dissipated + t.stick_energy() - acc.friction_start;
+    e.external = external;
 }
 
 /// Advance `state` through an impact. The state must already be prestressed
 /// (inflated) and given its initial velocities.
 pub fn run(model: &Model, state: &mut State, opts: &RunOptions) -> Result<RunOutput, SimulationError> {
     let n = model.node_count();
-    let mut buffers = SolidBuffers::new(model);
+    let mut buffers = Buffers::new(model);
     let mut forces = Forces::new(n);
     let mut prev = Forces::new(n);
     let mut dx = vec![Vec3::zeros(); n];
     let normal = model.plane.as_ref().map_or(Vec3::z(), |p| p.normal);
-    let mut clock = [0.0f64; 3];
+    let mut clock = [0.0f64; 5];
+    for &i in &model.fixed_nodes {
+        state.node_v[i as usize] = Vec3::zeros();
+    }
 
     watchdog::check_finite(model, state, |_| Vec3::zeros())?;
     let solid0 = SolidOptions { dt: 0.0, viscoelastic: opts.viscoelastic };
@@ -118,6 +158,11 @@ pub fn run(model: &Model, state: &mut State, opts: &RunOptions) -> Result<RunOut
     let dt_first = opts.dt_scale * totals.dt_element;
     if let Some(plane) = &model.plane {
         state.plane = Some(PlaneState::new(plane, &model.node_mass, dt_first));
+    }
+    if let Some(bs) = &model.ball_string {
+        state.ball_string = Some(BallStringState::new(bs, dt_first));
+    }
+    if model.plane.is_some() || model.ball_string.is_some() {
         totals = evaluate(model, state, &mut buffers, &mut forces, &dx, solid0).expect("same state as above");
     }
     let mut acc = Accounts {
@@ -125,12 +170,19 @@ pub fn run(model: &Model, state: &mut State, opts: &RunOptions) -> Result<RunOut
         gas_start: model.gas.as_ref().map_or(0.0, |g| g.potential(totals.gas_volume)),
         hourglass_start: totals.hourglass_energy,
         strain_start: totals.strain_energy,
+        cable_start: totals.cable_energy,
+        contact_start: totals.penalty_energy(),
+        friction_start: friction_dissipated(state) + totals.stick_energy(),
+        x_start: state.node_x.clone(),
     };
+    let tension_of = |b: &Buffers| model.cables.as_ref().map_or(vec![], |c| string_tensions(c, &b.cable.cable_out));
+    let string_tension_start = tension_of(&buffers);
+    let mut string_tension_peak_change = vec![0.0; string_tension_start.len()];
     update_energy(model, state, &totals, &acc, 0.0);
     let energy0 = state.energy.total().abs().max(1e-12);
     let total0 = state.energy.total();
 
-    let extent0 = extent_along(&state.node_x, normal);
+    let extent0 = extent_along(model, &state.node_x, normal);
     let mut history = History::default();
     let mut snapshot = state.node_x.clone();
     let mut snapshot_time = state.time;
@@ -146,7 +198,7 @@ pub fn run(model: &Model, state: &mut State, opts: &RunOptions) -> Result<RunOut
     loop {
         let dt = opts.dt_scale * totals.dt_element;
         if !(dt >= opts.dt_collapse_ratio * dt_first) {
-            return Err(watchdog::element_error(
+            return Err(watchdog::limiter_error(
                 model,
                 state,
                 DivergenceKind::TimeStepCollapse,
@@ -157,7 +209,7 @@ pub fn run(model: &Model, state: &mut State, opts: &RunOptions) -> Result<RunOut
         // record at output times (the sample describes the state at `state.time`)
         if state.time >= next_output {
             let (cx, cv) = state.centre_of_mass(model);
-            let extent = extent_along(&state.node_x, normal);
+            let extent = extent_along(model, &state.node_x, normal);
             if extent0 - extent > deformation_max {
                 deformation_max = extent0 - extent;
                 snapshot.copy_from_slice(&state.node_x);
@@ -180,15 +232,26 @@ pub fn run(model: &Model, state: &mut State, opts: &RunOptions) -> Result<RunOut
             if state.energy.internal > 0.01 * internal_peak && internal_peak > 0.0 {
                 hourglass_ratio = hourglass_ratio.max(state.energy.hourglass / state.energy.internal);
             }
+            let tensions = tension_of(&buffers);
+            let mut tension_change = 0.0f64;
+            for (s, (t, t0)) in tensions.iter().zip(&string_tension_start).enumerate() {
+                string_tension_peak_change[s] = f64::max(string_tension_peak_change[s], t - t0);
+                tension_change = tension_change.max(t - t0);
+            }
+            let on_ball = totals.ball_string.ball_normal + totals.ball_string.ball_friction;
+            let frame_force: Vec3 = model.fixed_nodes.iter().map(|&i| forces.total(i as usize)).sum();
             history.push(Sample {
                 time: state.time,
-                normal_force: totals.plane.normal_force,
-                tangential_force: totals.plane.tangential_force,
+                normal_force: totals.plane.normal_force + on_ball.dot(&normal),
+                tangential_force: totals.plane.tangential_force + on_ball - normal * on_ball.dot(&normal),
+                bed_deflection: bed_deflection(model, &state.node_x, &acc.x_start, normal),
+                string_tension_change: tension_change,
+                frame_force,
                 com_x: cx,
                 com_v: cv,
                 omega: state.angular_velocity(model),
                 extent_normal: extent,
-                contact_nodes: totals.plane.nodes_in_contact,
+                contact_nodes: totals.ball_contacts(),
                 gas_pressure: totals.gas_pressure,
                 gas_volume: totals.gas_volume,
                 energy: state.energy,
@@ -196,7 +259,7 @@ pub fn run(model: &Model, state: &mut State, opts: &RunOptions) -> Result<RunOut
             });
             next_output += opts.output_interval;
         }
-        if totals.plane.nodes_in_contact > 0 {
+        if totals.ball_contacts() > 0 {
             contact_made = true;
             last_contact_time = state.time;
         }
@@ -209,6 +272,9 @@ pub fn run(model: &Model, state: &mut State, opts: &RunOptions) -> Result<RunOut
         let t0 = std::time::Instant::now();
         let h = if state.step == 0 { 0.5 * dt } else { 0.5 * (dt_prev + dt) };
         for i in 0..n {
+            if model.node_fixed[i] {
+                continue;
+            }
             let a = forces.total(i) / model.node_mass[i];
             state.node_v[i] += a * h;
             dx[i] = state.node_v[i] * dt;
@@ -218,18 +284,19 @@ pub fn run(model: &Model, state: &mut State, opts: &RunOptions) -> Result<RunOut
         state.step += 1;
         dt_prev = dt;
         std::mem::swap(&mut prev, &mut forces);
-        clock[2] += t0.elapsed().as_secs_f64();
+        clock[4] += t0.elapsed().as_secs_f64();
 
-        let t1 = std::time::Instant::now();
         totals = evaluate(model, state, &mut buffers, &mut forces, &dx, SolidOptions { dt, viscoelastic: opts.viscoelastic })
             .map_err(|b| watchdog::inverted(model, state, b))?;
-        clock[0] += t1.elapsed().as_secs_f64();
+        for (c, t) in clock.iter_mut().zip(totals.clock) {
+            *c += t;
+        }
 
         let t2 = std::time::Instant::now();
         acc.work_solid += (0..n).map(|i| 0.5 * (prev.solid[i] + forces.solid[i]).dot(&dx[i])).sum::<f64>();
         update_energy(model, state, &totals, &acc, dt);
         watchdog::check_finite(model, state, |i| forces.total(i))?;
-        clock[1] += t2.elapsed().as_secs_f64();
+        clock[4] += t2.elapsed().as_secs_f64();
     }
     Ok(RunOutput {
         history,
@@ -239,5 +306,10 @@ pub fn run(model: &Model, state: &mut State, opts: &RunOptions) -> Result<RunOut
         energy_error,
         hourglass_ratio,
         pass_seconds: clock,
+        string_tension_start,
+        string_tension_peak_change,
+        broad_phase_builds: state.string_contact.as_ref().map_or(0, |s| s.verlet.builds) + state.ball_string.as_ref().map_or(0, |s| s.verlet.builds),
+        broad_phase_regrowths: state.string_contact.as_ref().map_or(0, |s| s.candidates.regrowths)
+            + state.ball_string.as_ref().map_or(0, |s| s.node_candidates.regrowths + s.point_candidates.regrowths),
     })
 }

@@ -5,12 +5,13 @@
 //! Viscoelastic history is not advanced: the result is the fully relaxed shape of
 //! a ball that has been pressurised for a long time.
 
-use crate::element::solid::{SolidBuffers, SolidOptions};
+use crate::element::solid::SolidOptions;
 use crate::model::Model;
 use crate::state::State;
 use crate::{SimulationError, Vec3};
 
-use super::forces::{evaluate, Forces};
+use super::forces::{evaluate, Buffers, Forces};
+use crate::contact::ball_string::BallStringState;
 use super::watchdog;
 
 #[derive(Debug, Clone, Copy)]
@@ -45,20 +46,26 @@ pub struct RelaxReport {
 /// Relax `state` to equilibrium in place.
 pub fn relax(model: &Model, state: &mut State, opts: &RelaxOptions) -> Result<RelaxReport, SimulationError> {
     let n = model.node_count();
-    let mut buffers = SolidBuffers::new(model);
+    let mut buffers = Buffers::new(model);
     let mut forces = Forces::new(n);
-    let dx = vec![Vec3::zeros(); n];
+    let mut dx = vec![Vec3::zeros(); n];
     let elastic = SolidOptions { dt: 0.0, viscoelastic: false };
     let inverted = |state: &State, b| watchdog::inverted(model, state, b);
     let mut totals = evaluate(model, state, &mut buffers, &mut forces, &dx, elastic).map_err(|b| inverted(state, b))?;
+    if let (Some(bs), None) = (&model.ball_string, &state.ball_string) {
+        state.ball_string = Some(BallStringState::new(bs, totals.dt_element));
+    }
     state.node_v.iter_mut().for_each(|v| *v = Vec3::zeros());
     let mut ke_prev = 0.0;
     let mut residual = f64::INFINITY;
     for step in 0..opts.max_steps {
         let (mut r2, mut l2) = (0.0, 0.0);
         for i in 0..n {
+            if model.node_fixed[i] {
+                continue;
+            }
             r2 += forces.total(i).norm_squared();
-            l2 += forces.gas[i].norm_squared().max(forces.solid[i].norm_squared());
+            l2 += forces.gas[i].norm_squared().max(forces.solid[i].norm_squared()).max(forces.cable[i].norm_squared()).max(forces.load[i].norm_squared());
         }
         // a floor of 1 µN per node keeps an unloaded model (a punctured ball) from
         // chasing round-off relative to a load that is itself round-off
@@ -69,8 +76,10 @@ pub fn relax(model: &Model, state: &mut State, opts: &RelaxOptions) -> Result<Re
         let dt = opts.dt_scale * totals.dt_element;
         let mut ke = 0.0;
         for i in 0..n {
-            state.node_v[i] += forces.total(i) / model.node_mass[i] * dt;
-            ke += model.node_mass[i] * state.node_v[i].norm_squared();
+            if !model.node_fixed[i] {
+                state.node_v[i] += forces.total(i) / model.node_mass[i] * dt;
+                ke += model.node_mass[i] * state.node_v[i].norm_squared();
+            }
         }
         if ke < ke_prev {
             state.node_v.iter_mut().for_each(|v| *v = Vec3::zeros());
@@ -78,7 +87,8 @@ pub fn relax(model: &Model, state: &mut State, opts: &RelaxOptions) -> Result<Re
         }
         ke_prev = ke;
         for i in 0..n {
-            state.node_x[i] += state.node_v[i] * dt;
+            dx[i] = state.node_v[i] * dt;
+            state.node_x[i] += dx[i];
         }
         state.step += 1;
         totals = evaluate(model, state, &mut buffers, &mut forces, &dx, elastic).map_err(|b| inverted(state, b))?;

@@ -2,15 +2,46 @@
 
 use crate::error::{DivergenceKind, SimulationError};
 use crate::model::Model;
+use crate::solver::forces::StepLimiter;
 use crate::state::State;
 use crate::Vec3;
 
+/// The part (or string) and element a node belongs to: its first hexahedron,
+/// else its first cable element (named after its string).
 fn part_of_node(model: &Model, node: usize) -> Option<(String, usize)> {
     let entries = &model.node_hex[model.node_hex_start[node]..model.node_hex_start[node + 1]];
-    entries.first().map(|&e| {
+    if let Some(&e) = entries.first() {
         let hex = (e / 8) as usize;
-        (model.parts[model.hex_part[hex] as usize].name.clone(), hex)
+        return Some((model.parts[model.hex_part[hex] as usize].name.clone(), hex));
+    }
+    let c = model.cables.as_ref()?;
+    c.node_cable[c.node_cable_start[node]..c.node_cable_start[node + 1]].first().map(|&e| {
+        let e = (e / 2) as usize;
+        (string_part(model, e), e)
     })
+}
+
+/// Part name of cable element `e`: "string '<name>'".
+fn string_part(model: &Model, e: usize) -> String {
+    let c = model.cables.as_ref().expect("cable element of a model with cables");
+    format!("string '{}'", c.strings[c.cable_string[e] as usize].name)
+}
+
+/// Error for the element that limits the step.
+pub fn limiter_error(model: &Model, state: &State, kind: DivergenceKind, limiter: StepLimiter, detail: String) -> SimulationError {
+    match limiter {
+        StepLimiter::Hex(e) => element_error(model, state, kind, e, detail),
+        StepLimiter::Cable(e) => SimulationError {
+            kind,
+            time: state.time,
+            step: state.step,
+            part: Some(string_part(model, e)),
+            element: Some(e),
+            node: None,
+            detail: format!("cable element {e}: {detail}"),
+        },
+        StepLimiter::None => SimulationError { kind, time: state.time, step: state.step, part: None, element: None, node: None, detail },
+    }
 }
 
 /// Error for element `element`.

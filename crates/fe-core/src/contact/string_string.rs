@@ -1,0 +1,188 @@
+//! Contact where mains cross crosses: each (main, cross) pair of strings touches
+//! at one crossing, found as the closest pair of their segments, with a penalty
+//! normal force on the overlap of the two round sections and Coulomb friction
+//! with tangential history (so mains slide on crosses and snap back).
+//!
+//! The penalty stiffness k = s·min(m_main, m_cross)/Δt_c², with m the mean nodal
+//! mass of each string and Δt_c the strings' own stable step, belongs to the
+//! strings and not to whatever else is in the model, so a bed settled alone
+//! stays in equilibrium when a ball is added. The normal is kept on the side it
+//! had last step, so a crossing pressed through never flips.
+
+use crate::contact::broad_phase::{aabb_of, Candidates, Verlet};
+use crate::contact::closest::segment_segment;
+use crate::contact::friction::coulomb;
+use crate::contact::history::{carried_spring, key, ContactTotals, Remembered, TangentialHistory};
+use crate::element::cable::{Cables, StringFamily};
+use crate::error::ModelError;
+use crate::Vec3;
+
+/// String–string contact as given by the builder.
+#[derive(Debug, Clone, Copy)]
+pub struct StringContactInput {
+    /// Coulomb friction coefficient between strings [-].
+    pub friction: f64,
+    /// Penalty scale s [-], 0 < s ≤ 0.25.
+    pub penalty_scale: f64,
+}
+
+/// The compiled string–string contact.
+#[derive(Debug, Clone)]
+pub struct StringContact {
+    pub friction: f64,
+    pub penalty_scale: f64,
+    /// Elements of the mains and of the crosses.
+    pub main_elements: Vec<u32>,
+    pub cross_elements: Vec<u32>,
+    /// Mean nodal mass of each string [kg].
+    pub string_mass: Vec<f64>,
+    /// Stable step of the unstretched strings [s].
+    pub dt_strings: f64,
+    /// Candidate-list skin [m].
+    pub skin: f64,
+}
+
+impl StringContact {
+    pub fn new(input: StringContactInput, cables: &Cables, node_mass: &[f64]) -> Result<Self, ModelError> {
+        if !(input.friction >= 0.0 && input.friction <= 2.0) {
+            return Err(ModelError(format!("string_string friction = {}: allowed 0..2 (dimensionless)", input.friction)));
+        }
+        if !(input.penalty_scale > 0.0 && input.penalty_scale <= 0.25) {
+            return Err(ModelError(format!("string_string penalty_scale = {}: allowed (0, 0.25] (dimensionless)", input.penalty_scale)));
+        }
+        let of = |fam| (0..cables.element_count() as u32).filter(|&e| cables.strings[cables.cable_string[e as usize] as usize].family == fam).collect::<Vec<_>>();
+        let string_mass = cables.string_node_mass(node_mass);
+        let diameter = cables.strings.iter().map(|s| s.diameter).fold(0.0, f64::max);
+        Ok(Self {
+            friction: input.friction,
+            penalty_scale: input.penalty_scale,
+            main_elements: of(StringFamily::Main),
+            cross_elements: of(StringFamily::Cross),
+            string_mass,
+            dt_strings: cables.rest_step(),
+            skin: 2.0 * diameter,
+        })
+    }
+
+    /// Penalty stiffness [N/m] between strings `a` and `b`.
+    pub fn stiffness(&self, a: usize, b: usize) -> f64 {
+        self.penalty_scale * self.string_mass[a].min(self.string_mass[b]) / (self.dt_strings * self.dt_strings)
+    }
+}
+
+/// Candidates and histories of the string–string contact.
+#[derive(Debug, Clone)]
+pub struct StringContactState {
+    pub candidates: Candidates,
+    pub verlet: Verlet,
+    pub history: TangentialHistory,
+    /// Friction energy dissipated so far [J].
+    pub dissipated: f64,
+}
+
+impl StringContactState {
+    pub fn new(sc: &StringContact) -> Self {
+        Self { candidates: Candidates::with_capacity(8 * sc.main_elements.len().max(1)), verlet: Verlet::default(), history: TangentialHistory::default(), dissipated: 0.0 }
+    }
+}
+
+fn rebuild(cables: &Cables, sc: &StringContact, st: &mut StringContactState, x: &[Vec3]) {
+    let boxes = |elements: &[u32]| {
+        elements
+            .iter()
+            .map(|&e| {
+                let [i, j] = cables.cable_nodes[e as usize];
+                aabb_of(&[x[i as usize], x[j as usize]], cables.radius(e as usize) + 0.5 * sc.skin)
+            })
+            .collect::<Vec<_>>()
+    };
+    st.candidates.search(&boxes(&sc.cross_elements), &boxes(&sc.main_elements), |_, _| true);
+    st.verlet.built(x, cable_nodes(cables));
+}
+
+fn cable_nodes(cables: &Cables) -> impl Iterator<Item = usize> + '_ {
+    cables.cable_nodes.iter().flat_map(|n| [n[0] as usize, n[1] as usize])
+}
+
+/// One crossing: the closest segments of a (main, cross) pair of strings.
+#[derive(Clone, Copy)]
+struct Crossing {
+    key: u64,
+    distance: f64,
+    main: usize,
+    cross: usize,
+    s: f64,
+    t: f64,
+}
+
+/// String–string contact forces [N] into `force` at positions `x` [m], with the
+/// displacement of the last step `dx` [m] for friction.
+pub fn string_string_forces(
+    cables: &Cables,
+    sc: &StringContact,
+    st: &mut StringContactState,
+    x: &[Vec3],
+    dx: &[Vec3],
+    force: &mut [Vec3],
+) -> ContactTotals {
+    if st.verlet.stale(x, cable_nodes(cables), sc.skin) {
+        rebuild(cables, sc, st, x);
+    }
+    let mut crossings: Vec<Crossing> = st
+        .candidates
+        .pairs
+        .iter()
+        .map(|&[q, p]| {
+            let (m, c) = (sc.main_elements[q as usize] as usize, sc.cross_elements[p as usize] as usize);
+            let [a0, a1] = cables.cable_nodes[m].map(|i| x[i as usize]);
+            let [b0, b1] = cables.cable_nodes[c].map(|i| x[i as usize]);
+            let (s, t) = segment_segment(a0, a1, b0, b1);
+            let d = (a0 + (a1 - a0) * s - b0 - (b1 - b0) * t).norm();
+            Crossing { key: key(cables.cable_string[m], cables.cable_string[c]), distance: d, main: m, cross: c, s, t }
+        })
+        .collect();
+    crossings.sort_by(|a, b| a.key.cmp(&b.key).then(a.distance.total_cmp(&b.distance)).then(a.main.cmp(&b.main)).then(a.cross.cmp(&b.cross)));
+    crossings.dedup_by_key(|c| c.key);
+
+    let mut t = ContactTotals::default();
+    for c in &crossings {
+        let [i0, i1] = cables.cable_nodes[c.main].map(|i| i as usize);
+        let [j0, j1] = cables.cable_nodes[c.cross].map(|i| i as usize);
+        let p = x[i0] * (1.0 - c.s) + x[i1] * c.s;
+        let q = x[j0] * (1.0 - c.t) + x[j1] * c.t;
+        let reach = cables.radius(c.main) + cables.radius(c.cross);
+        let d = p - q;
+        let dist = d.norm();
+        let old = st.history.get(c.key);
+        let mut n = if dist > 0.0 { d / dist } else { old.map_or(Vec3::z(), |r| r.normal) };
+        let mut gap = dist - reach;
+        if let Some(r) = old {
+            if n.dot(&r.normal) < 0.0 {
+                n = -n;
+                gap = -dist - reach;
+            }
+        }
+        if gap >= 0.0 {
+            continue;
+        }
+        let k = sc.stiffness(cables.cable_string[c.main] as usize, cables.cable_string[c.cross] as usize);
+        let fn_mag = -k * gap;
+        let rel = dx[i0] * (1.0 - c.s) + dx[i1] * c.s - dx[j0] * (1.0 - c.t) - dx[j1] * c.t;
+        let slip = rel - n * rel.dot(&n);
+        let mut spring = carried_spring(old, n);
+        let (ft, dissipated) = coulomb(&mut spring, slip, fn_mag, k, sc.friction);
+        let f = n * fn_mag + ft;
+        force[i0] += f * (1.0 - c.s);
+        force[i1] += f * c.s;
+        force[j0] -= f * (1.0 - c.t);
+        force[j1] -= f * c.t;
+        st.history.put(Remembered { key: c.key, spring, normal: n });
+        st.dissipated += dissipated;
+        t.dissipated += dissipated;
+        t.penalty_energy += 0.5 * k * gap * gap;
+        t.stick_energy += 0.5 * k * spring.norm_squared();
+        t.active += 1;
+    }
+    st.history.commit();
+    t
+}
