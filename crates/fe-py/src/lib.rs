@@ -273,6 +273,43 @@ impl Model {
         Ok((Array1::from(tension).into_pyarray(py), Array1::from(per_string).into_pyarray(py)))
     }
 
+    /// Every force pass once at positions `node_x` [m] (n, 3), at rest: a dict of
+    /// nodal force arrays [N] (n, 3) per pass (solid, cable, gas, load, plane_normal,
+    /// plane_friction, string_contact, ball_string) and the pass totals
+    /// (stable step dt_element [s], string_contacts, ball_string_contacts, cable_energy [J]).
+    fn evaluate<'py>(&self, py: Python<'py>, node_x: PyReadonlyArray2<f64>) -> PyResult<Bound<'py, PyDict>> {
+        use fe_core::contact::ball_string::BallStringState;
+        use fe_core::element::solid::SolidOptions;
+        use fe_core::solver::forces::{evaluate, Buffers, Forces};
+        let model = &self.inner;
+        let x = vec3s(&node_x, "node_x")?;
+        if x.len() != model.node_count() {
+            return Err(PyValueError::new_err(format!("node_x needs {} rows", model.node_count())));
+        }
+        let mut state = State::relaxed_at(model, x);
+        let mut buffers = Buffers::new(model);
+        let mut forces = Forces::new(model.node_count());
+        let dx = vec![Vec3::zeros(); model.node_count()];
+        let opts = SolidOptions { dt: 0.0, viscoelastic: false };
+        let mut t = evaluate(model, &mut state, &mut buffers, &mut forces, &dx, opts).map_err(|b| PyValueError::new_err(format!("element {} inverted", b.element)))?;
+        if let Some(bs) = &model.ball_string {
+            state.ball_string = Some(BallStringState::new(bs, t.dt_element));
+            t = evaluate(model, &mut state, &mut buffers, &mut forces, &dx, opts).map_err(|b| PyValueError::new_err(format!("element {} inverted", b.element)))?;
+        }
+        let d = PyDict::new(py);
+        for (name, f) in [("solid", &forces.solid), ("cable", &forces.cable), ("gas", &forces.gas), ("load", &forces.load),
+            ("plane_normal", &forces.contact), ("plane_friction", &forces.friction), ("string_contact", &forces.string_contact),
+            ("ball_string", &forces.ball_string)] {
+            d.set_item(name, to_array2(f).into_pyarray(py))?;
+        }
+        d.set_item("dt_element", t.dt_element)?;
+        d.set_item("string_contacts", t.string_contact.active)?;
+        d.set_item("ball_string_contacts", t.ball_string.active)?;
+        d.set_item("cable_energy", t.cable_energy)?;
+        d.set_item("contact_penalty_energy", t.penalty_energy())?;
+        Ok(d)
+    }
+
     /// Stable step of the unstretched strings [s] (infinite without strings).
     #[getter]
     fn string_step(&self) -> f64 {
@@ -288,7 +325,8 @@ impl Model {
     /// Relax to static equilibrium (ball inflation, string-bed settling, a quasi-static
     /// push) from the reference shape, or from `node_x` [m] (n, 3) when given.
     /// Returns (node_x [m] (n, 3), report dict).
-    #[pyo3(signature = (*, node_x=None, tolerance=1e-5, max_steps=200_000, dt_scale=0.5, threads=0))]
+    /// damping: viscous damping rate [1/s] instead of kinetic damping when > 0.
+    #[pyo3(signature = (*, node_x=None, tolerance=1e-5, max_steps=200_000, dt_scale=0.5, damping=0.0, threads=0))]
     fn relax<'py>(
         &self,
         py: Python<'py>,
@@ -296,6 +334,7 @@ impl Model {
         tolerance: f64,
         max_steps: usize,
         dt_scale: f64,
+        damping: f64,
         threads: usize,
     ) -> PyResult<(Bound<'py, numpy::PyArray2<f64>>, Bound<'py, PyDict>)> {
         let pool = thread_pool(threads)?;
@@ -313,6 +352,9 @@ impl Model {
         if !(dt_scale > 0.0 && dt_scale <= 1.0) {
             return Err(PyValueError::new_err(format!("dt_scale = {dt_scale}: allowed (0, 1] (fraction of the stable step)")));
         }
+        if !(damping >= 0.0 && damping.is_finite()) {
+            return Err(PyValueError::new_err(format!("damping = {damping}: must be a finite rate >= 0 1/s")));
+        }
         let (state, report) = py
             .detach(|| {
                 pool.install(|| {
@@ -320,7 +362,7 @@ impl Model {
                         Some(x) => State::relaxed_at(model, x),
                         None => State::new(model),
                     };
-                    relax(model, &mut s, &RelaxOptions { tolerance, max_steps, dt_scale }).map(|r| (s, r))
+                    relax(model, &mut s, &RelaxOptions { tolerance, max_steps, dt_scale, damping }).map(|r| (s, r))
                 })
             })
             .map_err(simulation_error)?;

@@ -200,17 +200,22 @@ pub fn ball_string_forces(
         .collect();
     near.sort_by(|a, b| a.0.cmp(&b.0).then(a.1.total_cmp(&b.1)).then(a.3.cmp(&b.3)));
     near.dedup_by_key(|c| c.0);
-    for &(k_id, dist, i, e, s) in &near {
+    for &(k_id, _, i, e, s) in &near {
         let r = cables.radius(e);
-        if dist >= r {
-            continue;
-        }
         let [a, b] = cables.cable_nodes[e].map(|n| n as usize);
         let q = x[a] * (1.0 - s) + x[b] * s;
         let outward = (x[i] - centre).normalize();
-        // the normal points from the string into the ball; a node pushed past the
-        // string's axis keeps being pushed back out
-        let mut n = if dist > 0.0 { (x[i] - q) / dist } else { -outward };
+        // the normal is perpendicular to the string's smoothed tangent, from the
+        // string into the ball; a node pushed past the string's axis keeps being
+        // pushed back out
+        let tangent = cables.tangent(x, e, s);
+        let d = x[i] - q;
+        let radial = d - tangent * tangent.dot(&d);
+        let dist = radial.norm();
+        if dist >= r {
+            continue;
+        }
+        let mut n = if dist > 0.0 { radial / dist } else { -outward };
         let mut gap = dist - r;
         if n.dot(&outward) > 0.0 {
             n = -n;

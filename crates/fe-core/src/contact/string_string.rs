@@ -152,16 +152,17 @@ pub fn string_string_forces(
         let q = x[j0] * (1.0 - c.t) + x[j1] * c.t;
         let reach = cables.radius(c.main) + cables.radius(c.cross);
         let d = p - q;
-        let dist = d.norm();
         let old = st.history.get(c.key);
-        let mut n = if dist > 0.0 { d / dist } else { old.map_or(Vec3::z(), |r| r.normal) };
-        let mut gap = dist - reach;
-        if let Some(r) = old {
-            if n.dot(&r.normal) < 0.0 {
-                n = -n;
-                gap = -dist - reach;
-            }
+        // the normal of two round strings crossing is perpendicular to both their
+        // (smoothed) tangents; it keeps the side it had last step
+        let mut n = cables.tangent(x, c.main, c.s).cross(&cables.tangent(x, c.cross, c.t));
+        let len = n.norm();
+        n = if len > 1e-9 { n / len } else if d.norm() > 0.0 { d / d.norm() } else { old.map_or(Vec3::z(), |r| r.normal) };
+        let reference = old.map_or(d, |r| r.normal);
+        if n.dot(&reference) < 0.0 {
+            n = -n;
         }
+        let gap = d.dot(&n) - reach;
         if gap >= 0.0 {
             continue;
         }

@@ -194,6 +194,20 @@ impl Cables {
             .collect()
     }
 
+    /// Unit tangent of the string at parameter `s` ∈ [0, 1] of element `e`,
+    /// interpolated between the central-difference tangents of its two nodes.
+    /// Unlike the element's own direction it is continuous across the kinks of the
+    /// polyline, which the contact normals need: at a crossing the closest point of
+    /// a kinked string can jump from one side of its node to the other.
+    pub fn tangent(&self, x: &[Vec3], e: usize, s: f64) -> Vec3 {
+        let string = self.cable_string[e];
+        let [i0, i1] = self.cable_nodes[e].map(|i| i as usize);
+        let before = if e > 0 && self.cable_string[e - 1] == string { self.cable_nodes[e - 1][0] as usize } else { i0 };
+        let after = if e + 1 < self.element_count() && self.cable_string[e + 1] == string { self.cable_nodes[e + 1][1] as usize } else { i1 };
+        let unit = |v: Vec3| v / v.norm().max(1e-300);
+        unit(unit(x[i1] - x[before]) * (1.0 - s) + unit(x[after] - x[i0]) * s)
+    }
+
     /// Contact radius [m] of the string that element `e` belongs to.
     pub fn radius(&self, e: usize) -> f64 {
         0.5 * self.strings[self.cable_string[e] as usize].diameter

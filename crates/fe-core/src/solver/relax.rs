@@ -24,11 +24,15 @@ pub struct RelaxOptions {
     /// the stability limit: near it the stiffest modes flip sign every step, the
     /// kinetic-energy peaks are mis-detected and the iteration stalls (seen at 0.9).
     pub dt_scale: f64,
+    /// Mass-proportional viscous damping rate [1/s] used instead of kinetic damping
+    /// when > 0. A woven string-bed needs it: its many stiff crossing contacts make
+    /// the kinetic energy peak nearly every step, and kinetic damping then stalls.
+    pub damping: f64,
 }
 
 impl Default for RelaxOptions {
     fn default() -> Self {
-        Self { tolerance: 1e-5, max_steps: 200_000, dt_scale: 0.5 }
+        Self { tolerance: 1e-5, max_steps: 200_000, dt_scale: 0.5, damping: 0.0 }
     }
 }
 
@@ -74,14 +78,15 @@ pub fn relax(model: &Model, state: &mut State, opts: &RelaxOptions) -> Result<Re
             return Ok(RelaxReport { steps: step, residual, converged: true, gas_pressure: totals.gas_pressure, gas_volume: totals.gas_volume });
         }
         let dt = opts.dt_scale * totals.dt_element;
+        let keep = if opts.damping > 0.0 { (-opts.damping * dt).exp() } else { 1.0 };
         let mut ke = 0.0;
         for i in 0..n {
             if !model.node_fixed[i] {
-                state.node_v[i] += forces.total(i) / model.node_mass[i] * dt;
+                state.node_v[i] = state.node_v[i] * keep + forces.total(i) / model.node_mass[i] * dt;
                 ke += model.node_mass[i] * state.node_v[i].norm_squared();
             }
         }
-        if ke < ke_prev {
+        if opts.damping <= 0.0 && ke < ke_prev {
             state.node_v.iter_mut().for_each(|v| *v = Vec3::zeros());
             ke = 0.0;
         }

@@ -1,0 +1,130 @@
+"""Tension and settle the string-bed, caching the settled bed by spec hash.
+
+Each element's stress-free length is its strung length divided by 1 + T/EA, so
+the string pulls at the target tension T. The woven strings then settle by
+damped (viscous) relaxation with string-string contact and friction:
+the weave straightens a little and presses mains onto crosses, which changes
+the tensions; the rest lengths of each string are then corrected by the tension
+error and the bed settled again, as a stringing machine pulls each string back
+to its reference tension, until every string is within ``TENSION_TOLERANCE``.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from tennis import _core
+from tennis.build import cache
+from tennis.mesh.stringbed import StringBedMesh, stringbed_mesh
+from tennis.spec.strings import StringBedSpec
+
+#: settled string tensions must lie within this fraction of the target [-]
+TENSION_TOLERANCE = 0.02
+#: the corrections aim tighter than the tolerance, so the bed is not left at its edge
+TENSION_AIM = 0.002
+STRING_PENALTY_SCALE = 0.25
+#: settled when the residual force is below this fraction of the strings' net force [-]
+SETTLE_TOLERANCE = 1e-2
+#: viscous damping of the settling [1/s]: near critical for the bed's lowest modes (~1 kHz)
+SETTLE_DAMPING = 5000.0
+SETTLE_STEPS = 20_000
+MAX_CORRECTIONS = 6
+
+
+@dataclass(frozen=True)
+class StringBed:
+    """mesh: the woven StringBedMesh; node_x: settled positions [m], shape (n, 3);
+    rest_length: stress-free element lengths [m], shape (m,); string_tension: mean
+    settled tension of each string [N], shape (strings,); tension_error: the largest
+    |T - T_target| / T_target over the strings [-]; string_step: stable step of the
+    strings [s]; settle: dict of relaxation figures."""
+
+    spec: StringBedSpec
+    mesh: StringBedMesh
+    node_x: np.ndarray
+    rest_length: np.ndarray
+    string_tension: np.ndarray
+    tension_error: float
+    string_step: float
+    settle: dict
+
+    def strings_input(self, node_offset: int = 0) -> dict:
+        """The ``cables`` argument of tennis._core.Model, node indices shifted by ``node_offset``."""
+        return cables_input(self.spec, self.mesh, self.rest_length, node_offset)
+
+
+def strings_list(spec: StringBedSpec, mesh: StringBedMesh) -> list[dict]:
+    m = spec.material
+    return [{"name": n, "family": f, "diameter": m["diameter"], "density": m["density"], "modulus": m["modulus"]}
+            for n, f in zip(mesh.string_name, mesh.string_family)]
+
+
+def cables_input(spec: StringBedSpec, mesh: StringBedMesh, rest_length: np.ndarray, node_offset: int = 0) -> dict:
+    return {"cable_nodes": (mesh.cable_nodes + node_offset).astype(np.uint32), "cable_string": mesh.cable_string,
+            "cable_rest_length": np.asarray(rest_length, dtype=float), "strings": strings_list(spec, mesh)}
+
+
+def axial_stiffness(spec: StringBedSpec) -> float:
+    """EA of the string [N]."""
+    m = spec.material
+    return m["modulus"] * np.pi * m["diameter"] ** 2 / 4
+
+
+def bed_model(spec: StringBedSpec, mesh: StringBedMesh, rest_length: np.ndarray, *, node_load=None,
+              friction: float | None = None) -> _core.Model:
+    """The strings alone, ends fixed, with string-string contact."""
+    return _core.Model(
+        node_x=mesh.node_x, hex_nodes=np.zeros((0, 8), dtype=np.uint32), hex_part=np.zeros(0, dtype=np.uint32),
+        parts=[], cables=cables_input(spec, mesh, rest_length), fixed_nodes=mesh.fixed_nodes, node_load=node_load,
+        string_contact={"friction": spec.string_friction if friction is None else friction,
+                        "penalty_scale": STRING_PENALTY_SCALE},
+    )
+
+
+def settle(spec: StringBedSpec, mesh: StringBedMesh, *, threads: int = 0) -> tuple[np.ndarray, np.ndarray, np.ndarray, dict]:
+    """(settled positions [m], rest lengths [m], string tensions [N], report)."""
+    ea = axial_stiffness(spec)
+    strung = np.linalg.norm(mesh.node_x[mesh.cable_nodes[:, 1]] - mesh.node_x[mesh.cable_nodes[:, 0]], axis=1)
+    rest = strung / (1 + spec.tension / ea)
+    x = mesh.node_x
+    steps, corrections = 0, 0
+    while True:
+        model = bed_model(spec, mesh, rest)
+        x, report = model.relax(node_x=x, tolerance=SETTLE_TOLERANCE, max_steps=SETTLE_STEPS, damping=SETTLE_DAMPING,
+                                dt_scale=0.9, threads=threads)
+        steps += int(report["steps"])
+        _, tension = model.string_tensions(x)
+        error = np.abs(tension / spec.tension - 1)
+        if error.max() <= TENSION_AIM or corrections >= MAX_CORRECTIONS:
+            break
+        # rest lengths scale with the strain error of their string
+        scale = (1 + tension / ea) / (1 + spec.tension / ea)
+        rest = rest * scale[mesh.cable_string]
+        corrections += 1
+    return x, rest, tension, {"steps": steps, "corrections": corrections, "residual": float(report["residual"]),
+                              "converged": bool(report["converged"])}
+
+
+def build_stringbed(spec: StringBedSpec, *, threads: int = 0, use_cache: bool = True) -> StringBed:
+    """Mesh, tension and settle (or load the settled bed from the cache)."""
+    mesh = stringbed_mesh(spec)
+    key = cache.key_of({"kind": "stringbed", "spec": repr(spec), "node_x": mesh.node_x, "cables": mesh.cable_nodes,
+                        "tolerance": [TENSION_AIM, SETTLE_TOLERANCE, SETTLE_DAMPING, STRING_PENALTY_SCALE]})
+    hit = cache.load("stringbed", key) if use_cache else None
+    if hit is not None:
+        x, rest, tension = hit["node_x"], hit["rest_length"], hit["string_tension"]
+        report = {"steps": int(hit["steps"]), "corrections": int(hit["corrections"]), "cached": True}
+    else:
+        x, rest, tension, report = settle(spec, mesh, threads=threads)
+        report["cached"] = False
+        if use_cache:
+            cache.store("stringbed", key, {"node_x": x, "rest_length": rest, "string_tension": tension,
+                                           "steps": report["steps"], "corrections": report["corrections"]})
+    error = float(np.abs(tension / spec.tension - 1).max())
+    if error > TENSION_TOLERANCE:
+        raise RuntimeError(f"string-bed settling left a string {error:.1%} off its {spec.tension:g} N target")
+    step = bed_model(spec, mesh, rest).string_step
+    return StringBed(spec=spec, mesh=mesh, node_x=x, rest_length=rest, string_tension=tension, tension_error=error,
+                     string_step=step, settle=report)

@@ -1,0 +1,96 @@
+"""The string-bed spec: string material, tension, pattern, outline and spacing.
+
+Racket frame (DESIGN.md, "Frames and signs"): origin at the geometric string-bed
+centre (GSC), y along the long axis towards the tip, x across the bed, z the bed
+normal on the ball's side. Mains run along y, crosses along x.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from dataclasses import dataclass
+
+from tennis.errors import SpecError, check_choice, check_range
+from tennis.presets.strings import BED_LENGTH, BED_WIDTH, PATTERNS, STRING_PRESETS, STRING_STRING_FRICTION
+
+#: tension limits [N]
+TENSION_RANGE = (50.0, 450.0)
+KG_TO_N = 9.80665
+LB_TO_N = 4.4482216152605
+
+
+@dataclass(frozen=True)
+class StringBedSpec:
+    """A woven string-bed on an oval outline.
+
+    string: preset name (STRING_PRESETS); tension: per string [N], 50..450;
+    pattern: "mains x crosses", one of PATTERNS; length, width: outline along y and
+    across x [m]; main_x: x of each main [m] (None = uniform spacing); cross_y: y of
+    each cross [m] (None = uniform); element_length: target cable element length [m],
+    0.003..0.02; string_friction: string-string Coulomb coefficient [-], 0..1.
+    """
+
+    string: str = "nylon-1.32"
+    tension: float = 289.0
+    pattern: str = "16x19"
+    length: float = BED_LENGTH
+    width: float = BED_WIDTH
+    main_x: tuple[float, ...] | None = None
+    cross_y: tuple[float, ...] | None = None
+    element_length: float = 0.008
+    string_friction: float = STRING_STRING_FRICTION
+
+    def __post_init__(self):
+        check_choice("string", self.string, STRING_PRESETS)
+        check_choice("pattern", self.pattern, PATTERNS)
+        object.__setattr__(self, "tension", check_range("tension", self.tension, *TENSION_RANGE, "N"))
+        object.__setattr__(self, "length", check_range("stringbed.length", self.length, 0.15, 0.45, "m"))
+        object.__setattr__(self, "width", check_range("stringbed.width", self.width, 0.12, 0.35, "m"))
+        object.__setattr__(self, "element_length",
+                           check_range("stringbed.element_length", self.element_length, 0.003, 0.02, "m"))
+        object.__setattr__(self, "string_friction",
+                           check_range("string_friction", self.string_friction, 0.0, 1.0, "(dimensionless)"))
+        mains, crosses = PATTERNS[self.pattern]
+        for name, given, count, half in (("main_x", self.main_x, mains, self.width / 2),
+                                         ("cross_y", self.cross_y, crosses, self.length / 2)):
+            if given is None:
+                continue
+            values = tuple(float(v) for v in given)
+            if len(values) != count:
+                raise SpecError(f"stringbed.{name} has {len(values)} positions: pattern {self.pattern} needs {count}")
+            if any(not -half < v < half for v in values) or any(b <= a for a, b in zip(values, values[1:])):
+                raise SpecError(f"stringbed.{name} = {list(values)}: needs ascending positions inside "
+                                f"(-{half:g}, {half:g}) m")
+            object.__setattr__(self, name, values)
+
+    @property
+    def material(self) -> dict:
+        return STRING_PRESETS[self.string]
+
+    @property
+    def counts(self) -> tuple[int, int]:
+        return PATTERNS[self.pattern]
+
+    @classmethod
+    def from_dict(cls, d: dict) -> "StringBedSpec":
+        names = {f.name for f in dataclasses.fields(cls)}
+        unknown = set(d) - names
+        if unknown:
+            raise SpecError(f"unknown stringbed field(s) {', '.join(sorted(unknown))}: allowed {', '.join(sorted(names))}")
+        return cls(**d)
+
+
+def tension_newtons(text: str) -> float:
+    """A tension from the command line: "289" or "289N" [N], "29.5kg" [kgf], "65lb" [lbf] -> N."""
+    t = str(text).strip().lower().replace(" ", "")
+    for suffix, factor in (("kg", KG_TO_N), ("lbs", LB_TO_N), ("lb", LB_TO_N), ("n", 1.0)):
+        if t.endswith(suffix):
+            t, scale = t[: -len(suffix)], factor
+            break
+    else:
+        scale = 1.0
+    try:
+        value = float(t) * scale
+    except ValueError:
+        raise SpecError(f"tension = {text!r}: expected a number in N, or with a unit: 289N, 29.5kg, 65lb") from None
+    return check_range("tension", value, *TENSION_RANGE, f"N (given {text!r})")
