@@ -9,8 +9,8 @@
 from tennis.errors import SimulationError, SpecError
 from tennis.results import Result
 from tennis.run import run
-from tennis.spec import BallSpec, BallSurfaceShot, spec_from_dict, spec_hash, spec_to_dict
+from tennis.spec import BallSpec, BallSurfaceShot, RacketShot, StringBedSpec, spec_from_dict, spec_hash, spec_to_dict
 
-__all__ = ["BallSpec", "BallSurfaceShot", "Result", "SimulationError", "SpecError", "run", "spec_from_dict",
-           "spec_hash", "spec_to_dict"]
+__all__ = ["BallSpec", "BallSurfaceShot", "RacketShot", "Result", "SimulationError", "SpecError", "StringBedSpec", "run",
+           "spec_from_dict", "spec_hash", "spec_to_dict"]
 __version__ = "0.1.0"

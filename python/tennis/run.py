@@ -29,8 +29,13 @@ def launch_state(x: np.ndarray, mass: np.ndarray, *, speed: float, angle_deg: fl
 
 
 def run(spec: BallSurfaceShot, *, threads: int = 0, end_time: float = 0.02, use_cache: bool = True) -> Result:
-    """Simulate ``spec``. threads: rayon threads for the core (0 = all cores).
-    Raises tennis.SimulationError with a diagnosis if the run diverges."""
+    """Simulate ``spec`` (a BallSurfaceShot or a RacketShot). threads: rayon threads
+    for the core (0 = all cores). Raises tennis.SimulationError with a diagnosis if
+    the run diverges."""
+    if getattr(spec, "kind", None) == "racket":
+        from tennis.run_racket import run_racket
+
+        return run_racket(spec, threads=threads, end_time=end_time, use_cache=use_cache)
     started = time.perf_counter()
     ball = build_ball(spec.ball, friction=spec.friction_coefficient, threads=threads, use_cache=use_cache)
     x, v = launch_state(ball.node_x, ball.model.node_mass, speed=spec.speed, angle_deg=spec.angle, spin=spec.spin)

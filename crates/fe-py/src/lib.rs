@@ -303,6 +303,7 @@ impl Model {
             d.set_item(name, to_array2(f).into_pyarray(py))?;
         }
         d.set_item("dt_element", t.dt_element)?;
+        d.set_item("dt_limiter", format!("{:?}", t.dt_element_index))?;
         d.set_item("string_contacts", t.string_contact.active)?;
         d.set_item("ball_string_contacts", t.ball_string.active)?;
         d.set_item("cable_energy", t.cable_energy)?;

@@ -53,9 +53,14 @@ class BallSurfaceShot:
 _BALL_KEYS = {"variant", "temperature", "mesh"}
 
 
-def spec_from_dict(d: dict) -> BallSurfaceShot:
-    """Build a validated spec from a flat or nested dict (see module docstring)."""
+def spec_from_dict(d: dict):
+    """Build a validated spec from a flat or nested dict (see module docstring):
+    a BallSurfaceShot, or a RacketShot when ``kind = "racket"``."""
     d = dict(d)
+    if d.get("kind") == "racket":
+        from tennis.spec.racket_shot import racket_from_dict
+
+        return racket_from_dict(d)
     ball = dict(d.pop("ball", None) or {})
     for key in list(d):
         if key.startswith("ball."):
@@ -71,7 +76,7 @@ def spec_from_dict(d: dict) -> BallSurfaceShot:
     return BallSurfaceShot(ball=BallSpec.from_dict(ball), **d)
 
 
-def spec_to_dict(spec: BallSurfaceShot) -> dict:
+def spec_to_dict(spec) -> dict:
     """The full, normalised dict (every default filled in); round-trips through spec_from_dict."""
     d = dataclasses.asdict(spec)
     return d

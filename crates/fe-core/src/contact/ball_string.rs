@@ -266,8 +266,13 @@ pub fn ball_string_forces(
         let face = bs.ball_faces[f].map(|i| i as usize);
         let cp: Vec3 = (0..4).map(|k| x[face[k]] * w[k]).sum();
         let r = cables.radius(e);
-        let gap = (p - cp).dot(&n) - r;
-        if gap >= 0.0 || gap < -bs.depth_limit {
+        let d = p - cp;
+        let depth = d.dot(&n);
+        let gap = depth - r;
+        // a point whose closest point is on the face's rim, off to the side, is not
+        // under this face even when it lies behind the face's plane
+        let lateral = (d - n * depth).norm();
+        if gap >= 0.0 || gap < -bs.depth_limit || lateral > r {
             continue;
         }
         let string = cables.cable_string[e] as usize;

@@ -4,8 +4,8 @@
 //! is N = EA·max(l/L₀ − 1, 0), so a string is pretensioned by giving it a rest
 //! length shorter than its strung length, and it goes slack instead of pushing.
 //! Lumped mass ρAL₀/2 per end. The stable step of a lumped two-node truss is
-//! L₀/c with c = √(E/ρ) (Belytschko, Liu & Moran, §6.3); the current length is
-//! used when it is shorter.
+//! L₀/c with c = √(E/ρ) (Belytschko, Liu & Moran, §6.3): a taut element is never
+//! shorter than L₀, and a slack one carries no stiffness until it is taut again.
 
 use rayon::prelude::*;
 
@@ -244,7 +244,7 @@ pub fn cable_forces(cables: &Cables, x: &[Vec3], buffers: &mut CableBuffers, nod
         let (a, b) = (x[i as usize], x[j as usize]);
         let (tension, energy, f) = cable_kernel(a, b, rest, s.modulus * s.area());
         *force = f;
-        *out = CableOutput { tension, strain_energy: energy, dt: rest.min((b - a).norm()) / s.wave_speed() };
+        *out = CableOutput { tension, strain_energy: energy, dt: rest / s.wave_speed() };
     });
     let cable_force = &buffers.cable_force;
     node_force.par_iter_mut().enumerate().for_each(|(n, f)| {

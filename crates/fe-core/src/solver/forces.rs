@@ -37,6 +37,12 @@ impl Forces {
         Self { solid: z(), cable: z(), gas: z(), load: z(), contact: z(), friction: z(), string_contact: z(), ball_string: z() }
     }
 
+    /// Sum of the contact passes (normal and friction) at node `i` [N].
+    #[inline]
+    pub fn contact_total(&self, i: usize) -> Vec3 {
+        self.contact[i] + self.friction[i] + self.string_contact[i] + self.ball_string[i]
+    }
+
     /// Sum of every pass at node `i` [N].
     #[inline]
     pub fn total(&self, i: usize) -> Vec3 {

@@ -106,11 +106,12 @@ fn load_work(model: &Model, x: &[Vec3], x0: &[Vec3]) -> f64 {
 /// so a prestressed (inflated) ball starts with zero internal and gas energy.
 struct Accounts {
     work_solid: f64,
+    /// Work of every contact force (normal and friction) on the nodes [J].
+    work_contact: f64,
     gas_start: f64,
     hourglass_start: f64,
     strain_start: f64,
     cable_start: f64,
-    contact_start: f64,
     friction_start: f64,
     x_start: Vec<Vec3>,
 }
@@ -133,8 +134,12 @@ fn update_energy(model: &Model, state: &mut State, t: &PassTotals, acc: &Account
     e.strain = t.strain_energy - acc.strain_start + cable;
     e.viscous += t.viscous_power * dt;
     e.gas = model.gas.as_ref().map_or(0.0, |g| g.potential(t.gas_volume) - acc.gas_start);
-    e.contact = t.penalty_energy() - acc.contact_start;
+    // contact energy is the work done against the contact forces (trapezoid rule,
+    // like the element work), less the friction account: the penalty normals of
+    // kinked strings and deforming faces are not exactly conservative, and this way
+    // their work is counted where it goes instead of showing as an energy error
     e.friction = dissipated + t.stick_energy() - acc.friction_start;
+    e.contact = -acc.work_contact - e.friction;
     e.external = external;
 }
 
@@ -167,11 +172,11 @@ pub fn run(model: &Model, state: &mut State, opts: &RunOptions) -> Result<RunOut
     }
     let mut acc = Accounts {
         work_solid: 0.0,
+        work_contact: 0.0,
         gas_start: model.gas.as_ref().map_or(0.0, |g| g.potential(totals.gas_volume)),
         hourglass_start: totals.hourglass_energy,
         strain_start: totals.strain_energy,
         cable_start: totals.cable_energy,
-        contact_start: totals.penalty_energy(),
         friction_start: friction_dissipated(state) + totals.stick_energy(),
         x_start: state.node_x.clone(),
     };
@@ -294,6 +299,7 @@ pub fn run(model: &Model, state: &mut State, opts: &RunOptions) -> Result<RunOut
 
         let t2 = std::time::Instant::now();
         acc.work_solid += (0..n).map(|i| 0.5 * (prev.solid[i] + forces.solid[i]).dot(&dx[i])).sum::<f64>();
+        acc.work_contact += (0..n).map(|i| 0.5 * (prev.contact_total(i) + forces.contact_total(i)).dot(&dx[i])).sum::<f64>();
         update_energy(model, state, &totals, &acc, dt);
         watchdog::check_finite(model, state, |i| forces.total(i))?;
         clock[4] += t2.elapsed().as_secs_f64();

@@ -1,0 +1,108 @@
+"""Run a ball-on-racket shot: the inflated ball (cached) and the settled string-bed
+(cached) in one model, the ball launched at the impact point, the whole impact
+in Rust; results in the racket frame."""
+
+from __future__ import annotations
+
+import math
+import time
+
+import numpy as np
+
+from tennis import _core
+from tennis.build.ball import build_ball, compile_ball
+from tennis.build.stringbed import STRING_PENALTY_SCALE, StringBed, build_stringbed
+from tennis.results.racket import racket_summary
+from tennis.results.result import Result
+from tennis.spec.racket_shot import RacketShot
+from tennis.spec.shot import spec_to_dict
+
+#: gap between the ball and the highest string when the run starts [m]
+LAUNCH_GAP = 2e-4
+BALL_STRING_PENALTY_SCALE = 0.1
+#: contact points per cable element against the ball's faces (see contact/ball_string.rs)
+POINTS_PER_ELEMENT = 4
+
+
+def travel_direction(angle_deg: float) -> np.ndarray:
+    """Unit inbound velocity in the racket frame: from +x towards -x, down onto the bed."""
+    a = math.radians(angle_deg)
+    return np.array([-math.sin(a), 0.0, -math.cos(a)])
+
+
+def topspin_axis() -> np.ndarray:
+    """Axis of positive (top) spin: normal x travel direction = z x (-x) = -y."""
+    return np.array([0.0, -1.0, 0.0])
+
+
+def outer_faces(mesh) -> np.ndarray:
+    """Quads of the ball's outer surface, shape (f, 4): the outer face (local nodes
+    4-7) of every hexahedron of the outermost layer."""
+    top = mesh.hex_layer == mesh.hex_layer.max()
+    return np.ascontiguousarray(mesh.hex_nodes[top][:, 4:8]).astype(np.uint32)
+
+
+def compile_racket(spec: RacketShot, bed: StringBed) -> tuple[_core.Model, object, int]:
+    """(model of ball + strings, ball mesh, ball node count)."""
+    _, mesh, inputs = compile_ball(spec.ball)
+    n_ball = len(mesh.node_x)
+    model = _core.Model(
+        node_x=np.vstack([inputs["node_x"], bed.mesh.node_x]), hex_nodes=inputs["hex_nodes"],
+        hex_part=inputs["hex_part"], parts=inputs["parts"], gas=inputs["gas"],
+        cables=bed.strings_input(node_offset=n_ball), fixed_nodes=(bed.mesh.fixed_nodes + n_ball).astype(np.uint32),
+        string_contact={"friction": spec.string_friction, "penalty_scale": STRING_PENALTY_SCALE},
+        ball_string={"ball_nodes": mesh.outer_nodes, "ball_faces": outer_faces(mesh),
+                     "friction": spec.ball_string_friction, "penalty_scale": BALL_STRING_PENALTY_SCALE,
+                     "points_per_element": POINTS_PER_ELEMENT},
+    )
+    return model, mesh, n_ball
+
+
+def launch(ball_x: np.ndarray, ball_mass: np.ndarray, bed: StringBed, spec: RacketShot) -> tuple[np.ndarray, np.ndarray]:
+    """Ball positions and velocities [m], [m/s] so that its centre is over ``at`` when
+    its lowest point reaches the top of the strings."""
+    centre = (ball_x * ball_mass[:, None]).sum(axis=0) / ball_mass.sum()
+    x = ball_x - centre
+    bottom = -x[:, 2].min()
+    top = bed.node_x[:, 2].max() + spec.stringbed.material["diameter"] / 2
+    direction = travel_direction(spec.angle)
+    flight = LAUNCH_GAP / -direction[2]
+    start = np.array([spec.at[0], spec.at[1], top + LAUNCH_GAP + bottom]) - direction * flight
+    omega = spec.spin * topspin_axis()
+    return x + start, spec.speed * direction + np.cross(omega, x)
+
+
+def run_racket(spec: RacketShot, *, threads: int = 0, end_time: float = 0.02, use_cache: bool = True) -> Result:
+    """Simulate ``spec``; raises tennis.SimulationError with a diagnosis if the run diverges."""
+    started = time.perf_counter()
+    ball = build_ball(spec.ball, threads=threads, use_cache=use_cache)
+    bed = build_stringbed(spec.stringbed, threads=threads, use_cache=use_cache)
+    model, mesh, n_ball = compile_racket(spec, bed)
+    bx, bv = launch(ball.node_x, model.node_mass[:n_ball], bed, spec)
+    x = np.vstack([bx, bed.node_x])
+    v = np.vstack([bv, np.zeros_like(bed.node_x)])
+    h = model.run(x, v, end_time=end_time, threads=threads)
+    summary = racket_summary(h, spec)
+    summary.update({
+        "energy_error": float(h["energy_error"]),
+        "hourglass_ratio": float(h["hourglass_ratio"]),
+        "steps": int(h["steps"]),
+        "stable_step_s": float(np.median(h["dt"])),
+        "string_step_s": float(bed.string_step),
+        "wall_time_s": float(h["wall_time"]),
+        "pass_seconds": {k: float(t) for k, t in h["pass_seconds"].items()},
+        "total_time_s": time.perf_counter() - started,
+        "threads": int(h["threads"]),
+        "inflated_diameter_mm": ball.inflated_diameter * 1e3,
+        "settled_tension_error": bed.tension_error,
+        "broad_phase_builds": int(h["broad_phase_builds"]),
+        "inbound": {"speed": spec.speed, "angle_deg": spec.angle, "spin": spec.spin, "at": list(spec.at),
+                    "mount": spec.mount, "tension_n": spec.stringbed.tension},
+    })
+    keys = ("time", "normal_force", "tangential_force", "com_x", "com_v", "omega", "extent_normal", "contact_nodes",
+            "gas_pressure", "gas_volume", "dt", "energy", "bed_deflection", "string_tension_change", "frame_force")
+    history = {k: h[k] for k in keys}
+    # the in-plane force along the ball's travel (-x): negative while it brakes the ball
+    history["tangential_force_along_travel"] = -h["tangential_force"][:, 0]
+    return Result(summary=summary, history=history, spec=spec_to_dict(spec), snapshot_x=h["snapshot_x"], mesh=mesh,
+                  extra={"stringbed": bed, "n_ball": n_ball, "final_x": h["final_x"]})

@@ -1,0 +1,109 @@
+"""The ball-on-racket shot spec (``kind = "racket"``).
+
+Racket frame (DESIGN.md, "Frames and signs"): origin at the GSC, y along the long
+axis towards the tip, x across the bed, z the bed normal on the ball's side. The
+ball comes from the +x side (the reference study's "x positive towards the
+incoming ball") and travels towards -x in the x-z plane; ``angle`` is from the
+bed normal [deg]; ``spin`` [rad/s] is about the axis normal to the plane of
+incidence, positive = topspin relative to the ball's travel, so the reference
+data's inbound backspin B is spin = -B; ``at`` is the impact point (x, y) [m],
+where the ball's centre would be when it first touches the undeflected bed.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from dataclasses import dataclass, field
+
+from tennis.errors import SpecError, check_choice, check_range
+from tennis.presets.strings import BALL_STRING_FRICTION, MOUNT_TENSION, STRING_STRING_FRICTION
+from tennis.spec.ball import BallSpec
+from tennis.spec.strings import StringBedSpec
+
+MOUNTS = ("head-clamped", "stringbed")
+_BED_FIELDS = ("string", "pattern", "main_x", "cross_y", "element_length")
+
+
+@dataclass(frozen=True)
+class RacketShot:
+    """A ball hitting a string-bed held on a fixed mount or a clamped rigid frame.
+
+    mount: "head-clamped" | "stringbed"; speed: inbound [m/s], (0, 80]; angle: from
+    the bed normal [deg], [0, 85); spin: [rad/s], |spin| <= 1500, + = topspin; at:
+    impact point (x, y) [m] inside the bed; tension: per string [N], 50..450 (None =
+    the mount's default: 289 N head-clamped, 150 N stringbed); string, pattern,
+    main_x, cross_y, element_length: see StringBedSpec; string_friction: string-string
+    coefficient [-]; ball_string_friction: ball-string coefficient [-], 0..2; ball: BallSpec.
+    """
+
+    mount: str = "head-clamped"
+    speed: float = 30.0
+    angle: float = 0.0
+    spin: float = 0.0
+    at: tuple[float, float] = (0.0, 0.0)
+    tension: float | None = None
+    string: str = "nylon-1.32"
+    pattern: str = "16x19"
+    main_x: tuple[float, ...] | None = None
+    cross_y: tuple[float, ...] | None = None
+    element_length: float = 0.008
+    string_friction: float = STRING_STRING_FRICTION
+    ball_string_friction: float = BALL_STRING_FRICTION
+    ball: BallSpec = field(default_factory=BallSpec)
+    kind: str = "racket"
+
+    def __post_init__(self):
+        check_choice("kind", self.kind, ("racket",))
+        check_choice("mount", self.mount, MOUNTS)
+        object.__setattr__(self, "speed", check_range("speed", self.speed, 0.0, 80.0, "m/s", lo_open=True))
+        object.__setattr__(self, "angle", check_range("angle", self.angle, 0.0, 85.0, "deg", hi_open=True))
+        object.__setattr__(self, "spin", check_range("spin", self.spin, -1500.0, 1500.0, "rad/s"))
+        object.__setattr__(self, "ball_string_friction",
+                           check_range("ball_string_friction", self.ball_string_friction, 0.0, 2.0, "(dimensionless)"))
+        at = parse_point(self.at)
+        object.__setattr__(self, "at", at)
+        bed = self.stringbed  # validates the bed fields
+        from tennis.mesh.stringbed import outline_check
+
+        outline_check(bed, *at)
+
+    @property
+    def stringbed(self) -> StringBedSpec:
+        tension = MOUNT_TENSION[self.mount] if self.tension is None else self.tension
+        return StringBedSpec(tension=tension, string_friction=self.string_friction,
+                             **{k: getattr(self, k) for k in _BED_FIELDS})
+
+
+def parse_point(value) -> tuple[float, float]:
+    """(x, y) [m] from a pair or from "x,y"."""
+    if isinstance(value, str):
+        value = value.split(",")
+    try:
+        x, y = (float(v) for v in value)
+    except (TypeError, ValueError):
+        raise SpecError(f"at = {value!r}: expected the impact point x,y in m, e.g. 0.029,-0.017") from None
+    if x != x or y != y:
+        raise SpecError(f"at = {value!r}: x and y must be numbers [m]")
+    return (x, y)
+
+
+_BALL_KEYS = {"variant", "temperature", "mesh"}
+
+
+def racket_from_dict(d: dict) -> RacketShot:
+    d = dict(d)
+    ball = dict(d.pop("ball", None) or {})
+    for key in list(d):
+        if key.startswith("ball."):
+            ball[key[5:]] = d.pop(key)
+        elif key in _BALL_KEYS:
+            ball[key] = d.pop(key)
+    names = {f.name for f in dataclasses.fields(RacketShot)} - {"ball"}
+    unknown = set(d) - names
+    if unknown:
+        raise SpecError(f"unknown field(s) {', '.join(sorted(unknown))}: allowed "
+                        f"{', '.join(sorted(names | _BALL_KEYS | {'ball'}))}")
+    for key in ("main_x", "cross_y"):
+        if d.get(key) is not None:
+            d[key] = tuple(d[key])
+    return RacketShot(ball=BallSpec.from_dict(ball), **d)
