@@ -141,6 +141,51 @@ def cmd_demo(a) -> int:
     return 0
 
 
+RACKET_KEYS = SUMMARY_KEYS + ("rebound_sidespin", "horizontal_cor", "normal_cor", "ball_travel_mm", "bed_deflection_mm",
+                              "string_tension_peak_n")
+
+
+def _racket_spec(a) -> dict:
+    from tennis.spec.strings import tension_newtons
+
+    d = {"kind": "racket", "mount": a.mount, "speed": a.speed, "angle": a.angle, "spin": a.spin, "at": a.at,
+         "string": a.string, "pattern": a.pattern, "mesh": a.mesh}
+    if a.tension is not None:
+        d["tension"] = tension_newtons(a.tension)
+    return d
+
+
+def cmd_racket(a) -> int:
+    import tennis
+
+    spec = tennis.spec_from_dict(_racket_spec(a))
+    r = tennis.run(spec, threads=a.threads)
+    s = r.summary
+    out = {k: s[k] for k in RACKET_KEYS}
+    out["inbound"] = s["inbound"]
+    out["pass_seconds"] = s["pass_seconds"]
+    if a.json:
+        print(json.dumps(out, indent=2))
+    else:
+        for k, v in out.items():
+            print(f"{k:>24}: {v}")
+    return 0
+
+
+def cmd_stringbed(a) -> int:
+    from tennis.spec.strings import StringBedSpec, tension_newtons
+    from tennis.stringbed_checks import stringbed_report
+
+    tension = tension_newtons(a.tension) if a.tension is not None else 289.0
+    r = stringbed_report(StringBedSpec(string=a.string, pattern=a.pattern, tension=tension), threads=a.threads)
+    if a.json:
+        print(json.dumps(r, indent=2))
+    else:
+        print(f"string-bed {r['pattern']} {r['string']} at {r['tension_n']:g} N: stiffness {r['stiffness_n_per_mm']:.1f} N/mm, "
+              f"ping {r['ping_frequency_hz']:.0f} Hz, settled tensions within {r['settled_tension_error']:.2%}")
+    return 0
+
+
 def build_parser() -> argparse.ArgumentParser:
     p = _Parser(prog="tennis", description="Finite-element simulation of tennis impacts (SI units unless a flag says otherwise).")
     sub = p.add_subparsers(dest="command", required=True, parser_class=_Parser)
@@ -163,6 +208,32 @@ def build_parser() -> argparse.ArgumentParser:
     q.add_argument("--sweep", default=None, help="speeds START:STOP:STEP [m/s], e.g. 5:30:5")
     q.add_argument("--out", default=None, help="folder for JSON summaries and PNG plots")
     q.set_defaults(func=cmd_ball_surface)
+
+    from tennis.presets.strings import PATTERNS, STRING_PRESETS
+
+    def bed_options(q):
+        q.add_argument("--tension", default=None,
+                       help="tension per string: N (289 or 289N), kgf (29.5kg) or lbf (65lb); allowed 50-450 N")
+        q.add_argument("--string", default="nylon-1.32", help=f"string preset: {', '.join(STRING_PRESETS)}")
+        q.add_argument("--pattern", default="16x19", help=f"mains x crosses: {', '.join(PATTERNS)}")
+
+    q = sub.add_parser("racket", help="ball on a head-clamped racket or a string-bed on fixed ends (racket frame)")
+    q.add_argument("--mount", default="head-clamped", help="head-clamped (rigid frame, 289 N) or stringbed (fixed ends, 150 N)")
+    q.add_argument("--speed", type=float, default=30.0, help="inbound speed [m/s] (0, 80]")
+    q.add_argument("--angle", type=float, default=0.0, help="inbound angle from the bed normal [deg] [0, 85)")
+    q.add_argument("--spin", type=float, default=0.0, help="inbound spin [rad/s], + = topspin, backspin B is -B")
+    q.add_argument("--at", default="0,0", help="impact point x,y [m] in the racket frame, e.g. 0.029,-0.017")
+    bed_options(q)
+    q.add_argument("--mesh", default="default", help=f"ball mesh: {', '.join(MESH_PRESETS)}")
+    q.add_argument("--threads", type=int, default=0, help="core threads (0 = all cores)")
+    q.add_argument("--json", action="store_true", help="print JSON")
+    q.set_defaults(func=cmd_racket)
+
+    q = sub.add_parser("stringbed", help="string-bed stiffness [N/mm] (push at the GSC) and ping frequency [Hz]")
+    bed_options(q)
+    q.add_argument("--threads", type=int, default=0, help="core threads (0 = all cores)")
+    q.add_argument("--json", action="store_true", help="print JSON")
+    q.set_defaults(func=cmd_stringbed)
 
     itf = sub.add_parser("itf", help="virtual ITF tests").add_subparsers(dest="what", required=True, parser_class=_Parser)
     q = itf.add_parser("ball", help="ITF drop test: 2.54 m onto a rigid surface, rebound 1.35-1.47 m")

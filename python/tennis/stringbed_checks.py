@@ -19,7 +19,7 @@ from tennis.spec.strings import StringBedSpec
 PUSH_FORCE = 100.0
 PUSH_RADIUS = 0.02
 #: free-vibration record [s] and start velocity at the centre [m/s]
-PING_TIME = 0.012
+PING_TIME = 0.004
 PING_SPEED = 0.5
 
 

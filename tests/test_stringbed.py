@@ -1,0 +1,111 @@
+"""String-bed: woven mesh, settling to the target tensions, checks, cable kernel
+against a NumPy reference, a coarse ball-on-racket impact, and CLI errors."""
+
+import json
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+import tennis
+from tennis import _core
+from tennis.build.stringbed import TENSION_TOLERANCE, axial_stiffness, bed_model, build_stringbed
+from tennis.mesh.stringbed import MIN_LENGTH_RATIO, stringbed_mesh
+from tennis.spec.strings import StringBedSpec, tension_newtons
+
+
+def test_woven_mesh_alternates_over_and_under_and_keeps_elements_long():
+    spec = StringBedSpec()
+    m = stringbed_mesh(spec)
+    assert m.string_count == 35 and m.crossings > 200
+    length = np.linalg.norm(m.node_x[m.cable_nodes[:, 1]] - m.node_x[m.cable_nodes[:, 0]], axis=1)
+    assert length.min() >= MIN_LENGTH_RATIO * spec.element_length * 0.999
+    r = spec.material["diameter"] / 2
+    z = m.node_x[:, 2]
+    assert np.isclose(z.max(), r) and np.isclose(z.min(), -r)
+
+
+@pytest.mark.parametrize("tension", [150.0, 289.0])
+def test_settled_tensions_are_within_two_percent(tension):
+    bed = build_stringbed(StringBedSpec(tension=tension), use_cache=False)
+    assert bed.tension_error <= TENSION_TOLERANCE
+    assert np.all(np.abs(bed.string_tension / tension - 1) <= TENSION_TOLERANCE)
+
+
+def test_cable_kernel_matches_a_numpy_reference():
+    spec = StringBedSpec()
+    m = stringbed_mesh(spec)
+    rng = np.random.default_rng(3)
+    rest = np.linalg.norm(m.node_x[m.cable_nodes[:, 1]] - m.node_x[m.cable_nodes[:, 0]], axis=1) * rng.uniform(0.95, 1.02, len(m.cable_nodes))
+    model = bed_model(spec, m, rest)
+    x = m.node_x + rng.normal(0, 2e-4, m.node_x.shape)
+    f = model.evaluate(x)["cable"]
+    d = x[m.cable_nodes[:, 1]] - x[m.cable_nodes[:, 0]]
+    length = np.linalg.norm(d, axis=1)
+    tension = axial_stiffness(spec) * np.maximum(length / rest - 1, 0)
+    ref = np.zeros_like(x)
+    np.add.at(ref, m.cable_nodes[:, 0], d / length[:, None] * tension[:, None])
+    np.add.at(ref, m.cable_nodes[:, 1], -d / length[:, None] * tension[:, None])
+    np.testing.assert_allclose(f, ref, atol=1e-9 * np.abs(ref).max())
+    assert (tension == 0).any() and (tension > 0).any()
+
+
+def test_stiffer_bed_at_higher_tension():
+    from tennis.stringbed_checks import stiffness
+
+    soft = stiffness(build_stringbed(StringBedSpec(tension=150.0)))["stiffness_n_per_mm"]
+    hard = stiffness(build_stringbed(StringBedSpec(tension=289.0)))["stiffness_n_per_mm"]
+    assert 5.0 < soft < hard < 200.0
+
+
+def test_ping_frequency_rises_with_tension():
+    from tennis.stringbed_checks import ping
+
+    low = ping(build_stringbed(StringBedSpec(tension=150.0)))["ping_frequency_hz"]
+    high = ping(build_stringbed(StringBedSpec(tension=289.0)))["ping_frequency_hz"]
+    assert 200.0 < low < high < 3000.0
+
+
+def test_tension_units():
+    assert tension_newtons("289") == 289.0
+    assert tension_newtons("65lb") == pytest.approx(289.13, abs=0.01)
+    assert tension_newtons("29.5kg") == pytest.approx(289.3, abs=0.1)
+    with pytest.raises(tennis.SpecError, match="N"):
+        tension_newtons("500")
+
+
+def test_low_speed_racket_impact_rebounds_with_topspin_and_balanced_energy():
+    spec = tennis.spec_from_dict({"kind": "racket", "speed": 10.0, "angle": 40.0, "spin": -200.0,
+                                  "at": [0.029, -0.017], "mesh": "coarse"})
+    r = tennis.run(spec)
+    s = r.summary
+    assert 0.6 < s["normal_cor"] < 1.0
+    assert s["rebound_spin"] > 0.0  # the inbound backspin comes back as topspin
+    assert 2.0 < s["contact_time_ms"] < 9.0
+    assert s["bed_deflection_mm"] > 1.0 and s["string_tension_peak_n"] > 0.0
+    assert s["energy_error"] < 0.05
+    ft = r.history["tangential_force_along_travel"]
+    assert ft.min() < 0.0 < ft.max()
+
+
+@pytest.mark.parametrize("args,words", [
+    (["--at", "0.2,0"], ["at", "outside", "spans", "m"]),
+    (["--tension", "500"], ["tension", "N"]),
+    (["--tension", "20"], ["tension", "[50, 450]", "N"]),
+    (["--pattern", "20x20"], ["pattern"]),
+    (["--string", "steel"], ["string"]),
+    (["--mount", "hand"], ["mount"]),
+])
+def test_racket_bad_input_exits_2_with_one_line(args, words):
+    p = subprocess.run([sys.executable, "-m", "tennis.cli", "racket", *args], capture_output=True, text=True)
+    assert p.returncode == 2
+    err = p.stderr.strip()
+    assert "\n" not in err and "Traceback" not in err
+    assert all(w in err for w in words), err
+
+
+def test_racket_spec_round_trips():
+    spec = tennis.spec_from_dict({"kind": "racket", "at": "0.03,0.01", "tension": 250.0, "mesh": "coarse"})
+    again = tennis.spec_from_dict(tennis.spec_to_dict(spec))
+    assert again == spec and tennis.spec_hash(again) == tennis.spec_hash(spec)
