@@ -109,3 +109,10 @@ def test_racket_spec_round_trips():
     spec = tennis.spec_from_dict({"kind": "racket", "at": "0.03,0.01", "tension": 250.0, "mesh": "coarse"})
     again = tennis.spec_from_dict(tennis.spec_to_dict(spec))
     assert again == spec and tennis.spec_hash(again) == tennis.spec_hash(spec)
+
+
+def test_racket_plot_writes_a_png(tmp_path):
+    spec = tennis.spec_from_dict({"kind": "racket", "speed": 8.0, "mesh": "coarse"})
+    r = tennis.run(spec)
+    r.plot(tmp_path / "racket.png")
+    assert (tmp_path / "racket.png").stat().st_size > 10_000
