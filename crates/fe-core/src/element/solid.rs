@@ -128,15 +128,21 @@ pub fn hex_kernel(
     let length = dilatational_length(reference, &f_inv);
     let c = (modulus / part.density).sqrt();
     let mut q_speed = 0.0;
+    // The foam works in nominal stress: its stiffness is tangent · V₀Σ|Bₐ|² with the
+    // reference gradients, so its step length is the reference one (a crushed felt
+    // element is thin, but no stiffer per unit reference length than its tangent).
+    let mut step_length = length;
     if let Material::Foam(foam) = &part.material {
         if foam.viscosity > 0.0 || foam.viscosity_quadratic > 0.0 {
             let d = (l_vel + l_vel.transpose()) * 0.5;
             let (sigma, power, eta) = foam.viscous_stress(&d);
             tau += sigma * j;
             out.viscous_power += power * volume;
-            // a viscous stress η ε̇ shortens the stable step like a linear bulk
-            // viscosity of the same size: q = ρ l (η/(ρ l)) ε̇
-            q_speed += eta / (part.density * length);
+            // a viscous stress η D damps the dilatational mode with ζ = q/c,
+            // q = η J l₀/(ρ₀ l²) (l₀, l: reference and current lengths; = η/(ρ₀ l)
+            // in uniaxial compression), and the step is l₀/(q + √(q² + c²))
+            step_length = dilatational_length(reference, &Mat3::identity());
+            q_speed += eta * j * step_length / (part.density * length * length);
         }
     }
     if rate < 0.0 {
@@ -145,7 +151,10 @@ pub fn hex_kernel(
         out.viscous_power += -q * rate * volume;
         q_speed += part.bulk_linear * c + part.bulk_quadratic * part.bulk_quadratic * length * rate.abs();
     }
-    out.dt = length / (q_speed + (q_speed * q_speed + c * c).sqrt());
+    if let Material::Foam(_) = &part.material {
+        step_length = dilatational_length(reference, &Mat3::identity());
+    }
+    out.dt = step_length / (q_speed + (q_speed * q_speed + c * c).sqrt());
     let p = tau * f_inv.transpose();
     *force = [Vec3::zeros(); 8];
     reference.stress_forces(&p, force);
