@@ -4,6 +4,8 @@
     tennis study status DIR
     tennis study table DIR [--csv]
     tennis study plot DIR [--y OUTPUT] [--x AXIS] [--by AXIS] [--at AXIS=VALUE] [--out FILE.png]
+    tennis study map build --out MAP.toml [--spacing M] [--margin M] [--mount ...] [--speed M/S] ...
+    tennis study map plot DIR [--y OUTPUT] [--out FILE.png]
 
 `register(subparsers)` adds `study` to the main `tennis` parser (its handler is set as
 `func`, called with the parsed args, returning the exit status); `main(argv)` runs it
@@ -48,7 +50,7 @@ def main(argv: list[str] | None = None) -> int:
 
 def _build(parser: argparse.ArgumentParser) -> None:
     parser.set_defaults(func=lambda args: _usage(parser))
-    commands = parser.add_subparsers(dest="study_command", metavar="{run,status,table,plot}")
+    commands = parser.add_subparsers(dest="study_command", metavar="{run,status,table,plot,map}")
 
     run = commands.add_parser("run", help="run or resume a study (skips finished runs)")
     run.add_argument("study_file", metavar="STUDY.toml", help="the study file")
@@ -85,6 +87,30 @@ def _build(parser: argparse.ArgumentParser) -> None:
     plot.add_argument("--json", action="store_true", help="print what was drawn as JSON")
     plot.set_defaults(func=_guarded(_plot))
 
+    maps = commands.add_parser("map", help="string-bed (sweet-spot) maps: build the grid study, draw its map")
+    maps.set_defaults(func=lambda args: _usage(maps))
+    map_commands = maps.add_subparsers(dest="map_command", metavar="{build,plot}")
+    build = map_commands.add_parser("build", help="write the study file of a grid of impact points on the bed")
+    build.add_argument("--out", metavar="MAP.toml", required=True, help="study file to write")
+    build.add_argument("--spacing", type=float, default=0.03, metavar="M", help="grid spacing [m] (default 0.03)")
+    build.add_argument("--margin", type=float, default=0.02, metavar="M",
+                       help="keep points this far inside the bed outline [m] (default 0.02)")
+    build.add_argument("--mount", default="head-clamped", help="head-clamped or stringbed (default head-clamped)")
+    build.add_argument("--speed", type=float, default=30.0, metavar="M/S", help="inbound speed [m/s] (default 30)")
+    build.add_argument("--angle", type=float, default=0.0, metavar="DEG", help="from the bed normal [deg] (default 0)")
+    build.add_argument("--spin", type=float, default=0.0, metavar="RAD/S", help="[rad/s], + = topspin (default 0)")
+    build.add_argument("--tension", type=float, metavar="N", help="string tension [N] (default: the mount's)")
+    build.add_argument("--pattern", default="16x19", help="mains x crosses (default 16x19)")
+    build.add_argument("--mesh", default="coarse", help="ball mesh: coarse, default or fine (default coarse)")
+    build.set_defaults(func=_guarded(_map_build))
+    draw = map_commands.add_parser("plot", help="draw an output over the impact points on the bed outline")
+    draw.add_argument("folder", metavar="DIR", help="folder of a study built by `map build`")
+    draw.add_argument("--y", default="rebound_speed", metavar="OUTPUT",
+                      help="summary output (default rebound_speed [m/s]; e.g. normal_cor, rebound_spin [rad/s])")
+    draw.add_argument("--out", metavar="FILE.png", help="image file (default: DIR/plots/map-OUTPUT.png)")
+    draw.add_argument("--json", action="store_true", help="print what was drawn as JSON")
+    draw.set_defaults(func=_guarded(_map_plot))
+
 
 def _guarded(command):
     def handler(args) -> int:
@@ -101,6 +127,58 @@ def _guarded(command):
             return 0
 
     return handler
+
+
+def _map_base(args) -> dict:
+    base = {"mount": args.mount, "speed": args.speed, "angle": args.angle, "spin": args.spin,
+            "pattern": args.pattern, "ball": {"mesh": args.mesh}}
+    if args.tension is not None:
+        base["tension"] = args.tension
+    return base
+
+
+def _bed_of(base: dict):
+    """The string-bed spec of a map study's base (validated like a run would be)."""
+    import tennis
+
+    try:
+        shot = tennis.spec_from_dict({**base, "kind": "racket", "at": "0,0"})
+    except Exception as err:  # SpecError names the field, value, range and unit
+        raise StudyError(" ".join(str(err).split())) from None
+    return shot.stringbed
+
+
+def _map_build(args) -> int:
+    from tennis.study.folder import write_atomic
+    from tennis.study.map import map_points, map_study_toml
+
+    base = _map_base(args)
+    bed = _bed_of(base)
+    points = map_points(length=bed.length, width=bed.width, spacing=args.spacing, margin=args.margin)
+    write_atomic(Path(args.out), map_study_toml(base, points))
+    print(f"{len(points)} impact points every {args.spacing:g} m on the {bed.length:g} x {bed.width:g} m bed: "
+          f"{args.out}; run it with `tennis study run {args.out}`")
+    return 0
+
+
+def _map_plot(args) -> int:
+    import tomllib
+
+    from tennis.study.catalog import Catalog
+    from tennis.study.folder import StudyFolder
+    from tennis.study.map import plot_map
+
+    folder = StudyFolder(args.folder)
+    if not folder.catalog_path.exists():
+        raise StudyError(f"{args.folder}: not a study folder (no catalog); run the map study first")
+    base = tomllib.loads(folder.study_path.read_text()).get("base", {}) if folder.study_path.exists() else {}
+    bed = _bed_of({k: v for k, v in base.items() if k != "kind"})
+    out = args.out or str(Path(args.folder) / "plots" / f"map-{args.y}.png")
+    with Catalog(folder.catalog_path) as catalog:
+        drawn = plot_map(catalog, out, y=args.y, length=bed.length, width=bed.width)
+    print(json.dumps(drawn, indent=2) if args.json else
+          f"{drawn['y']} over {drawn['points']} points, max {drawn['max']:.4g} at {drawn['max_at_m']} m: {drawn['path']}")
+    return 0
 
 
 def _usage(parser: argparse.ArgumentParser) -> int:
