@@ -8,8 +8,9 @@ these are the parameters the data must decide: ``prony_scale`` (factor on the
 Prony moduli), ``felt_modulus`` [Pa] and ``felt_viscosity_quadratic`` [Pa s²]
 (the felt's quadratic material viscosity). The plate is the reference's smooth acrylic, friction
 ``[contact] ball_rigid_friction`` = 0.62: friction changes even a perpendicular
-impact, since the contact patch spreads over the plate. The fit uses
-scipy.optimize.least_squares (the ``fit`` extra) in scaled, bounded variables.
+impact, since the contact patch spreads over the plate. The fit is one use of the
+study engine's general calibration (``tennis.study.calibrate.fit``: scipy least
+squares, the ``fit`` extra), so its simulations are runs of a study folder.
 """
 
 from __future__ import annotations
@@ -44,7 +45,7 @@ PLATE_FRICTION = 0.62
 
 
 def rebound_speeds(ball: dict, speeds, *, mesh: str, threads: int = 0) -> np.ndarray:
-    """Rebound speed [m/s] of perpendicular impacts on a rigid plate, one per inbound speed [m/s]."""
+    """Rebound speed [m/s] of perpendicular impacts on the calibration plate, one per inbound speed [m/s]."""
     out = []
     for s in speeds:
         spec = tennis.spec_from_dict({"speed": float(s), "mesh": mesh, "friction": PLATE_FRICTION, "ball": dict(ball)})
@@ -56,53 +57,42 @@ def rebound_speeds(ball: dict, speeds, *, mesh: str, threads: int = 0) -> np.nda
     return np.array(out)
 
 
-def _to_unit(name, v):
-    lo, hi, log = PARAMETERS[name]
-    return (math.log(v / lo) / math.log(hi / lo)) if log else (v - lo) / (hi - lo)
+def calibrate_ball(*, mesh: str = "default", start: dict | None = None, max_evaluations: int = 40,
+                   out: str | None = None, workers: int | None = None, progress=None) -> dict:
+    """Fit PARAMETERS through the study engine (tennis.study.calibrate.fit): every
+    simulation is a run of the study folder ``out`` (a temporary folder if None), so a
+    stopped fit resumes from its catalog and ``workers`` > 1 runs the points of each
+    Jacobian in parallel on a Dask LocalCluster. Least squares on the COR (rebound /
+    inbound), so every speed counts by its relative error. Returns the fitted values,
+    the per-speed residuals [m/s] and the RMSE [m/s]."""
+    import tempfile
 
-
-def _from_unit(name, u):
-    lo, hi, log = PARAMETERS[name]
-    return lo * (hi / lo) ** u if log else lo + u * (hi - lo)
-
-
-def calibrate_ball(*, mesh: str = "default", start: dict | None = None, threads: int = 0, max_evaluations: int = 60,
-                   progress=None) -> dict:
-    """Fit PARAMETERS; returns the fitted values, the per-speed residuals [m/s] and the RMSE [m/s]."""
-    try:
-        from scipy.optimize import least_squares
-    except ImportError as e:
-        raise ImportError("calibration needs scipy: pip install 'tennis-fe[fit]'") from e
     from tennis.presets.ball import PRINCE_TOUR
+    from tennis.study.calibrate import fit
+    from tennis.study.runner import DaskRunner, SerialRunner
 
     names = list(PARAMETERS)
     start = {n: (start or {}).get(n, PRINCE_TOUR[n]) for n in names}
     speeds = REBOUND_TARGET["inbound_speed"]
     target = np.array(REBOUND_TARGET["rebound_speed"])
-    history = []
-
-    def residual(u):
-        ball = {n: _from_unit(n, float(x)) for n, x in zip(names, u)}
-        r = rebound_speeds(ball, speeds, mesh=mesh, threads=threads) - target
-        history.append((ball, r))
-        if progress:
-            progress(f"eval {len(history)}: {ball} rmse {math.sqrt(np.mean(r ** 2)):.3f} m/s")
-        # least squares on the COR (rebound / inbound): every speed counts by its
-        # relative error, so the slow impacts are fitted as closely as the fast ones
-        return r / np.array(speeds)
-
-    u0 = np.array([np.clip(_to_unit(n, start[n]), 0.0, 1.0) for n in names])
-    fit = least_squares(residual, u0, bounds=(0.0, 1.0), diff_step=0.02, x_scale=1.0, max_nfev=max_evaluations,
-                        xtol=1e-3, ftol=1e-4)
-    best_ball, best_r = min(history, key=lambda h: float(np.sum((h[1] / np.array(speeds)) ** 2)))
+    rows = [{"speed": v, "cor": r / v} for v, r in zip(speeds, target)]
+    params = {f"ball.{n}": (float(np.clip(start[n], lo, hi)), lo, hi) for n, (lo, hi, _) in PARAMETERS.items()}
+    runner = DaskRunner(workers=workers) if workers and workers > 1 else SerialRunner()
+    with tempfile.TemporaryDirectory(prefix="tennis-calibrate-") as scratch:
+        result = fit({"kind": "ball-surface", "mesh": mesh, "friction": PLATE_FRICTION}, params, rows,
+                     outputs=["cor"], inputs=["speed"], out=out or scratch, runner=runner,
+                     max_evaluations=max_evaluations, tolerance=1e-4, progress=progress is not None)
+    predicted = np.array([s["cor"] * v for s, v in zip(result.simulated, speeds)])
+    residuals = predicted - target
     return {
-        "parameters": best_ball,
+        "parameters": {k.removeprefix("ball."): v for k, v in result.values.items()},
         "speeds": speeds,
         "target": target.tolist(),
-        "predicted": (target + best_r).tolist(),
-        "residuals": best_r.tolist(),
-        "rmse": float(math.sqrt(np.mean(best_r ** 2))),
-        "evaluations": len(history),
+        "predicted": predicted.tolist(),
+        "residuals": residuals.tolist(),
+        "rmse": float(math.sqrt(np.mean(residuals ** 2))),
+        "evaluations": len(result.history),
+        "runs": result.runs,
         "mesh": mesh,
-        "status": fit.message,
+        "status": result.message,
     }

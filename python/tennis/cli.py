@@ -120,8 +120,8 @@ def cmd_itf_ball(a) -> int:
 def cmd_calibrate_ball(a) -> int:
     from tennis.calibrate import calibrate_ball
 
-    r = calibrate_ball(mesh=a.mesh, threads=a.threads, max_evaluations=a.max_evaluations,
-                       progress=None if a.json else print)
+    r = calibrate_ball(mesh=a.mesh, max_evaluations=a.max_evaluations, out=a.out,
+                       workers=a.workers, progress=None if a.json else print)
     print(json.dumps(r, indent=2) if a.json else
           f"fitted {r['parameters']}\nRMSE {r['rmse']:.3f} m/s over {len(r['speeds'])} speeds "
           f"({r['evaluations']} evaluations)")
@@ -245,8 +245,10 @@ def build_parser() -> argparse.ArgumentParser:
     cal = sub.add_parser("calibrate", help="fit uncertain parameters").add_subparsers(dest="what", required=True, parser_class=_Parser)
     q = cal.add_parser("ball", help="fit Prony scale and felt to [calibration.ball_rigid_rebound] (needs the fit extra)")
     q.add_argument("--mesh", default="default", help=f"ball mesh: {', '.join(MESH_PRESETS)}")
-    q.add_argument("--threads", type=int, default=0, help="core threads (0 = all cores)")
-    q.add_argument("--max-evaluations", type=int, default=60, help="most simulation sweeps")
+    q.add_argument("--workers", type=int, default=1,
+                   help="local worker processes running the simulations in parallel (Dask; default 1 = serial)")
+    q.add_argument("--out", metavar="DIR", help="study folder of every simulation, for resume (default: temporary)")
+    q.add_argument("--max-evaluations", type=int, default=40, help="most residual evaluations (6 speeds each)")
     q.add_argument("--json", action="store_true", help="print JSON")
     q.set_defaults(func=cmd_calibrate_ball)
 

@@ -78,3 +78,22 @@ def test_failed_run_stops_the_fit(tmp_path):
     with pytest.raises(StudyError, match="calibration run .*failed: FakeSimulationError"):
         fit(BASE, {"ball.prony_scale": (1.0, 0.5, 2.0)}, targets(), outputs=["cor"], inputs=["speed"],
             out=tmp_path / "cal", backend=backend_fake(FakeRun(fail_speed_above=25.0)))
+
+
+def test_ball_calibration_runs_through_the_study_engine_and_resumes(tmp_path, fake_env):
+    from tennis.calibrate import PARAMETERS, calibrate_ball
+    from tennis.study.catalog import Catalog
+    from tennis.study.folder import StudyFolder
+
+    out = tmp_path / "cal"
+    first = calibrate_ball(mesh="coarse", max_evaluations=3, out=str(out))
+    assert set(first["parameters"]) == set(PARAMETERS) and len(first["residuals"]) == 6
+    with Catalog(StudyFolder(out).catalog_path) as catalog:
+        runs = catalog.runs(active_only=False)
+    assert len(runs) == first["runs"] and all(r.status == "done" for r in runs)
+    assert {r.spec["friction"] for r in runs} == {0.62}
+    # started again on the same folder, the fit replays from the catalog: nothing new is simulated
+    again = calibrate_ball(mesh="coarse", max_evaluations=3, out=str(out))
+    with Catalog(StudyFolder(out).catalog_path) as catalog:
+        assert len(catalog.runs(active_only=False)) == len(runs)
+    assert again["parameters"] == first["parameters"]
