@@ -42,9 +42,11 @@ pub fn sym_eigen(a: &Mat3) -> ([f64; 3], Mat3) {
     let det = (b00 * c00 - a01 * c01 + a02 * c02) / (p * p * p);
     let half_det = (0.5 * det).clamp(-1.0, 1.0);
     let angle = half_det.acos() / 3.0;
-    const TWO_THIRDS_PI: f64 = 2.0 * std::f64::consts::FRAC_PI_3;
-    let beta2 = 2.0 * angle.cos();
-    let beta0 = 2.0 * (angle + TWO_THIRDS_PI).cos();
+    // 2cos(θ + 2π/3) = −cos θ − √3 sin θ, with θ ∈ [0, π/3] so sin θ ≥ 0: one
+    // trigonometric evaluation (sin_cos) instead of two cosines
+    let (sin_a, cos_a) = angle.sin_cos();
+    let beta2 = 2.0 * cos_a;
+    let beta0 = -cos_a - 3f64.sqrt() * sin_a;
     let beta1 = -(beta0 + beta2);
     let eval = [q + p * beta0, q + p * beta1, q + p * beta2];
     let m = Mat3::new(a00, a01, a02, a01, a11, a12, a02, a12, a22);
