@@ -9,8 +9,12 @@ conditions are copied below so an installed checkout works without it):
 - ``ball_temperature``: 10 / 22 / 40 degC x 15-30 m/s; reported (COR and
   contact time must rise with temperature, as the reference observed).
 
-Usage: ``python -m validation.run [--mesh default] [--out validation/out]``.
-Writes report.md, results.json (atomically) and PNG plots.
+The string-bed and head-clamped series live in ``validation/stringbed.py``.
+
+Usage: ``python -m validation.run [--only ball|stringbed] [--ball-mesh default] [--out validation/out]``.
+Writes report.md, results.json (atomically) and PNG plots; ``--only stringbed``
+writes stringbed_report.md and stringbed_results.json, so the two parts can run
+separately into one folder.
 """
 
 from __future__ import annotations
@@ -130,19 +134,31 @@ def report(res: dict) -> str:
 
 
 def main(argv=None) -> int:
+    from validation import stringbed
+
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    p.add_argument("--mesh", default="default", help="ball mesh: coarse, default, fine")
+    p.add_argument("--ball-mesh", "--mesh", dest="mesh", default="default", help="ball mesh: coarse, default, fine")
+    p.add_argument("--only", choices=("ball", "stringbed"), default=None, help="run one part only (default: both)")
     p.add_argument("--out", default="validation/out", help="output folder")
     a = p.parse_args(argv)
     out = Path(a.out)
     out.mkdir(parents=True, exist_ok=True)
-    res = run_all(mesh=a.mesh)
-    _atomic(out / "results.json", json.dumps(res, indent=1))
-    text = report(res)
-    for name in _plots(res, out):
-        text += f"\n![{name}]({name})\n"
-    _atomic(out / "report.md", text)
-    print(f"rebound RMSE {res['ball_rigid_rmse']:.3f} m/s; report: {out / 'report.md'}")
+    if a.only in (None, "ball"):
+        res = run_all(mesh=a.mesh)
+        _atomic(out / "results.json", json.dumps(res, indent=1))
+        text = report(res)
+        for name in _plots(res, out):
+            text += f"\n![{name}]({name})\n"
+        _atomic(out / "report.md", text)
+        print(f"rebound RMSE {res['ball_rigid_rmse']:.3f} m/s; report: {out / 'report.md'}")
+    if a.only in (None, "stringbed"):
+        res = stringbed.run_stringbed(mesh=a.mesh)
+        _atomic(out / "stringbed_results.json", json.dumps(res, indent=1))
+        text = stringbed.report(res)
+        for name in stringbed.plots(res, out):
+            text += f"\n![{name}]({name})\n"
+        _atomic(out / "stringbed_report.md", text)
+        print(f"string-bed report: {out / 'stringbed_report.md'}")
     return 0
 
 

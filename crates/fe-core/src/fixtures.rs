@@ -3,7 +3,10 @@
 //! fixture mirrors the default preset's figures (Prince Tour ball, reference
 //! thesis `[ball]`) closely enough to exercise every pass.
 
+use crate::contact::ball_string::BallStringInput;
 use crate::contact::plane::PlaneInput;
+use crate::contact::string_string::StringContactInput;
+use crate::element::cable::{CableInput, StringFamily, StringInput};
 use crate::gas::GasInput;
 use crate::material::{Foam, Material, Ogden, Prony};
 use crate::mesh::sphere::sphere_shell;
@@ -54,6 +57,11 @@ pub fn felt() -> Material {
 impl BallFixture {
     /// The compiled ball model with a rigid plane z = 0 below it.
     pub fn model(&self) -> Model {
+        Model::new(self.input().0).expect("fixture ball compiles")
+    }
+
+    /// The ball's model input (with the plane) and its mesh.
+    pub fn input(&self) -> (ModelInput, crate::mesh::sphere::SphereShell) {
         let mut radii = Vec::new();
         for k in 0..=self.core_layers {
             radii.push(CORE_INNER_RADIUS + (CORE_OUTER_RADIUS - CORE_INNER_RADIUS) * k as f64 / self.core_layers as f64);
@@ -96,7 +104,7 @@ impl BallFixture {
         }
         input.parts[0].density = CORE_MASS / volume[0];
         input.parts[1].density = FELT_MASS / volume[1];
-        Model::new(input).expect("fixture ball compiles")
+        (input, shell)
     }
 }
 
@@ -112,4 +120,116 @@ pub fn launch(model: &Model, x: Vec<Vec3>, v: Vec3, omega: Vec3) -> State {
         *vel = v + omega.cross(&(p - c));
     }
     s
+}
+
+/// A small flat, woven, pretensioned string grid under the fixture ball, for the
+/// string and contact passes' tests and benchmarks. The product weaves its beds in
+/// `python/tennis/mesh/stringbed.py`; this square grid has the reference nylon
+/// (thesis `[strings]`), `strings` mains (along y) and as many crosses (along x)
+/// at `spacing`, nodes at the crossings and midway between them, ends fixed.
+#[derive(Debug, Clone)]
+pub struct StringGridFixture {
+    pub ball: BallFixture,
+    /// Mains, and crosses, in the grid.
+    pub strings: usize,
+    /// Distance between neighbouring strings [m].
+    pub spacing: f64,
+    /// Tension of every string [N].
+    pub tension: f64,
+    pub ball_string_friction: f64,
+    pub string_friction: f64,
+}
+
+impl Default for StringGridFixture {
+    fn default() -> Self {
+        Self { ball: BallFixture::default(), strings: 12, spacing: 0.016, tension: 250.0, ball_string_friction: 0.4, string_friction: 0.1 }
+    }
+}
+
+pub const NYLON_DIAMETER: f64 = 1.32e-3;
+pub const NYLON_DENSITY: f64 = 1100.0;
+pub const NYLON_MODULUS: f64 = 7.2e9;
+
+impl StringGridFixture {
+    /// The ball (nodes first, no plane) and the strings in one model, with the
+    /// ball's relaxed positions `ball_x` [m]; returns the model and every node's
+    /// start position [m] (ball centred over the grid's centre, its lowest point
+    /// 0.1 mm above the top of the strings).
+    pub fn model(&self, ball_x: &[Vec3]) -> (Model, Vec<Vec3>) {
+        let (mut input, shell) = self.ball.input();
+        input.plane = None;
+        let r = 0.5 * NYLON_DIAMETER;
+        let n = self.strings;
+        let half = 0.5 * self.spacing * (n + 1) as f64;
+        // positions along a string: the fixed end, then crossings and midpoints, then the other end
+        let along: Vec<f64> = (0..=2 * (n + 1)).map(|k| -half + 0.5 * self.spacing * k as f64).collect();
+        let mut node_x: Vec<Vec3> = Vec::new();
+        let mut cables = CableInput::default();
+        let mut fixed = Vec::new();
+        let c = ball_x.iter().sum::<Vec3>() / ball_x.len() as f64;
+        let bottom = ball_x.iter().map(|p| p.z).fold(f64::INFINITY, f64::min);
+        let offset = input.node_x.len() as u32;
+        for family in [StringFamily::Main, StringFamily::Cross] {
+            for s in 0..n {
+                let across = -half + self.spacing * (s + 1) as f64;
+                let first = offset + node_x.len() as u32;
+                for (k, &t) in along.iter().enumerate() {
+                    // over/under: a crossing (odd k, away from the ends) is +r or -r by parity
+                    let z = if k % 2 == 0 && k > 0 && k < along.len() - 1 {
+                        let sign = if (s + k / 2 + usize::from(family == StringFamily::Cross)) % 2 == 0 { 1.0 } else { -1.0 };
+                        sign * r
+                    } else {
+                        0.0
+                    };
+                    node_x.push(match family {
+                        StringFamily::Main => Vec3::new(across, t, z),
+                        StringFamily::Cross => Vec3::new(t, across, z),
+                    });
+                }
+                let count = along.len() as u32;
+                fixed.extend([first, first + count - 1]);
+                let string = cables.strings.len() as u32;
+                let area = std::f64::consts::PI * r * r;
+                for k in 0..count - 1 {
+                    let (a, b) = (first + k, first + k + 1);
+                    let l = (node_x[(b - offset) as usize] - node_x[(a - offset) as usize]).norm();
+                    cables.cable_nodes.push([a, b]);
+                    cables.cable_string.push(string);
+                    cables.cable_rest_length.push(l / (1.0 + self.tension / (NYLON_MODULUS * area)));
+                }
+                cables.strings.push(StringInput {
+                    name: format!("{family:?}{s}"),
+                    family,
+                    diameter: NYLON_DIAMETER,
+                    density: NYLON_DENSITY,
+                    modulus: NYLON_MODULUS,
+                });
+            }
+        }
+        let shift = Vec3::new(-c.x, -c.y, r + 1e-4 - bottom);
+        let mut x: Vec<Vec3> = ball_x.iter().map(|p| p + shift).collect();
+        x.extend(node_x.iter().copied());
+        input.node_x.extend(node_x);
+        // the outer face (local nodes 4-7) of every hexahedron of the outermost layer
+        let top = shell.hex_layer.iter().copied().max().unwrap_or(0);
+        let outer_faces: Vec<[u32; 4]> = shell
+            .hex_nodes
+            .iter()
+            .zip(&shell.hex_layer)
+            .filter(|(_, &l)| l == top)
+            .map(|(h, _)| [h[4], h[5], h[6], h[7]])
+            .collect();
+        let outer_nodes = shell.outer_nodes.clone();
+        input.cables = Some(cables);
+        input.fixed_nodes = fixed;
+        input.string_contact = Some(StringContactInput { friction: self.string_friction, penalty_scale: 0.1 });
+        input.ball_string = Some(BallStringInput {
+            ball_nodes: outer_nodes,
+            ball_faces: outer_faces,
+            friction: self.ball_string_friction,
+            penalty_scale: 0.1,
+            points_per_element: 4,
+        });
+        (Model::new(input).expect("fixture string grid compiles"), x)
+    }
 }

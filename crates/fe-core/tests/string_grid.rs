@@ -1,0 +1,61 @@
+//! Ball on a woven string grid (fe_core::fixtures::StringGridFixture): the oblique
+//! spinning impact runs with balanced energy, rebounds with topspin, and gives
+//! bit-identical results for one and two threads (the contact passes sum their
+//! forces in a fixed order).
+
+use fe_core::fixtures::{BallFixture, StringGridFixture};
+use fe_core::solver::{relax, run, RelaxOptions, RunOptions, RunOutput};
+use fe_core::{Model, State, Vec3};
+
+/// The grid model, its ball node count, and a launched state: 20 m/s at 40 deg
+/// from the normal towards -x, 200 rad/s backspin.
+fn launched() -> (Model, usize, State) {
+    let ball = BallFixture { cells: 4, prony_scale: 4.0, ..Default::default() };
+    let ball_model = ball.model();
+    let mut s = State::new(&ball_model);
+    relax(&ball_model, &mut s, &RelaxOptions::default()).expect("inflation converges");
+    let (model, x) = StringGridFixture { ball, ..Default::default() }.model(&s.node_x);
+    let n_ball = ball_model.node_count();
+    let mut st = State::relaxed_at(&model, x);
+    let a = 40f64.to_radians();
+    let c = st.node_x[..n_ball].iter().sum::<Vec3>() / n_ball as f64;
+    // backspin for travel towards -x is a positive rotation about +y
+    let omega = Vec3::new(0.0, 200.0, 0.0);
+    for i in 0..n_ball {
+        st.node_v[i] = Vec3::new(-20.0 * a.sin(), 0.0, -20.0 * a.cos()) + omega.cross(&(st.node_x[i] - c));
+    }
+    (model, n_ball, st)
+}
+
+fn impact(threads: usize, end_time: f64) -> (State, RunOutput) {
+    let (model, _, mut st) = launched();
+    let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
+    let out = pool.install(|| run(&model, &mut st, &RunOptions { end_time, ..Default::default() })).expect("impact runs");
+    (st, out)
+}
+
+#[test]
+fn ball_string_impact_is_bit_identical_for_one_and_two_threads() {
+    let (a, oa) = impact(1, 2e-3);
+    let (b, ob) = impact(2, 2e-3);
+    assert!(a.step > 100);
+    assert!(oa.history.contact_nodes.iter().any(|&n| n > 0), "the ball reached the strings");
+    assert_eq!(a.node_x, b.node_x);
+    assert_eq!(a.node_v, b.node_v);
+    assert_eq!(a.energy, b.energy);
+    assert_eq!(oa.history.tangential_force, ob.history.tangential_force);
+}
+
+#[test]
+fn oblique_impact_on_the_grid_rebounds_with_topspin_and_balanced_energy() {
+    let (model, _, _) = launched();
+    let (_, out) = impact(0, 0.012);
+    let h = &out.history;
+    let v = *h.com_v.last().unwrap();
+    let w = *h.omega.last().unwrap();
+    assert!(v.z > 5.0, "the ball leaves the strings: v = {v:?}");
+    // topspin for travel towards -x is a negative rotation about +y
+    assert!(w.y < 0.0, "the inbound backspin comes back as topspin: omega = {w:?}");
+    assert!(out.energy_error < 0.02, "energy error {}", out.energy_error);
+    assert!(model.cable_count() > 0);
+}

@@ -1,0 +1,102 @@
+"""Trends of the reference head-clamped experiments (issue "String-bed and
+head-clamped racket", section 7), on the coarse ball and the clamped rigid frame.
+
+Base shot: 30 m/s, 40 deg from the bed normal, 200 rad/s inbound backspin
+(spin = -200, DESIGN.md "Frames and signs"), at the reference centre impact
+(0.029, -0.017) m. Each test changes one thing from it; runs are shared.
+"""
+
+import math
+
+import numpy as np
+import pytest
+
+import tennis
+from tennis.itf import DROP_HEIGHT, GRAVITY
+from tennis.results.kinematics import contact_window
+
+pytestmark = [pytest.mark.slow, pytest.mark.core]
+
+BASE = {"kind": "racket", "mount": "head-clamped", "speed": 30.0, "angle": 40.0, "spin": -200.0,
+        "at": [0.029, -0.017], "ball": {"mesh": "coarse"}}
+_RUNS: dict = {}
+
+
+def shot(**change):
+    """Result of the base shot with ``change`` applied (memoised over the module)."""
+    key = tuple(sorted(change.items()))
+    if key not in _RUNS:
+        _RUNS[key] = tennis.run(tennis.spec_from_dict({**BASE, **change}))
+    return _RUNS[key]
+
+
+def s(**change) -> dict:
+    return shot(**change).summary
+
+
+def test_rebound_speed_falls_with_inbound_angle():
+    v = [s(angle=a)["rebound_speed"] for a in (20.0, 40.0, 60.0)]
+    assert v[0] > v[1] > v[2], v
+
+
+def test_rebound_speed_and_spin_fall_with_inbound_backspin():
+    rows = [s(spin=-b) for b in (0.0, 200.0, 400.0)]
+    v = [r["rebound_speed"] for r in rows]
+    w = [r["rebound_spin"] for r in rows]
+    assert v[0] > v[1] > v[2], v
+    assert w[0] > w[1] > w[2], w
+    assert w[0] > 0.0  # a ball arriving without spin leaves with topspin
+
+
+def test_lower_tension_gives_higher_rebound_speed():
+    assert s(tension=200.0)["rebound_speed"] > s()["rebound_speed"]
+
+
+def test_tangential_force_reverses_sign_near_mid_contact():
+    h = shot().history
+    t, fn, ft = h["time"], h["normal_force"], h["tangential_force_along_travel"]
+    t0, t1 = contact_window(t, fn)
+    on = (t >= t0) & (t <= t1)
+    ft_on, t_on = ft[on], t[on]
+    # friction first brakes the ball's travel, then drives it (the spin reverses)
+    assert ft_on[: len(ft_on) // 5].mean() < 0.0 < ft_on[-len(ft_on) // 3:].max()
+    # the reversal: the first sample after the braking peak where the force turns positive
+    peak = int(np.argmin(ft_on))
+    turn = peak + int(np.argmax(ft_on[peak:] > 0.0))
+    fraction = (t_on[turn] - t0) / (t1 - t0)
+    assert 0.3 < fraction < 0.7, fraction
+
+
+def test_lower_ball_string_friction_gives_more_spin():
+    assert s(ball_string_friction=0.2)["rebound_spin"] > s()["rebound_spin"]
+
+
+# "Slightly": the reference found string-string friction 0.01-0.3 mattered little. The
+# bound is 3 % of the rebound speed, 2 deg of angle and 10 % of the spin, each well
+# below the change that halving the ball-string friction gives (the effect the
+# reference calls significant) and of the order of the coarse-vs-default ball mesh
+# difference, so a real dependence on string-string friction would fail it.
+@pytest.mark.parametrize("friction", [0.01, 0.3])
+def test_string_string_friction_changes_the_rebound_only_slightly(friction):
+    base, other = s(), s(string_friction=friction)
+    assert abs(other["rebound_speed"] / base["rebound_speed"] - 1) < 0.03
+    assert abs(other["rebound_angle_deg"] - base["rebound_angle_deg"]) < 2.0
+    assert abs(other["rebound_spin"] / base["rebound_spin"] - 1) < 0.10
+
+
+def test_drop_on_the_head_clamped_bed():
+    """The ITF drop (2.54 m) onto the clamped bed at the GSC: the strings return more of
+    the energy than a rigid floor does (the ball deforms less)."""
+    v = math.sqrt(2 * GRAVITY * DROP_HEIGHT)
+    r = s(speed=v, angle=0.0, spin=0.0, at=(0.0, 0.0))
+    print(f"2.54 m drop on the head-clamped bed: COR {r['normal_cor']:.3f}, contact {r['contact_time_ms']:.2f} ms")
+    assert 0.7 < r["normal_cor"] < 1.0
+    assert r["energy_error"] < 0.02
+
+
+def teardown_module():
+    # the measured figures, for the record (pytest -s)
+    for key, r in _RUNS.items():
+        m = r.summary
+        print(dict(key), {k: round(m[k], 3) for k in ("rebound_speed", "rebound_angle_deg", "rebound_spin",
+                                                     "normal_cor", "contact_time_ms", "energy_error", "steps")})
