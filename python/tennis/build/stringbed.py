@@ -7,10 +7,17 @@ the weave straightens a little and presses mains onto crosses, which changes
 the tensions; the rest lengths of each string are then corrected by the tension
 error and the bed settled again, as a stringing machine pulls each string back
 to its reference tension, until every string is within ``TENSION_TOLERANCE``.
+
+The settling always uses the reference stringing friction ``SETTLE_FRICTION``
+(0.1, thesis ``[contact]``): a bed is strung once, and the string-string friction
+of a spec is that of the impact. So beds that differ only in that friction share
+one settled weave (and one cache entry), and the impact's friction is the only
+thing that changes between them.
 """
 
 from __future__ import annotations
 
+import dataclasses
 from dataclasses import dataclass
 
 import numpy as np
@@ -18,6 +25,7 @@ import numpy as np
 from tennis import _core
 from tennis.build import cache
 from tennis.mesh.stringbed import StringBedMesh, stringbed_mesh
+from tennis.presets.strings import STRING_STRING_FRICTION
 from tennis.spec.strings import StringBedSpec
 
 #: settled string tensions must lie within this fraction of the target [-]
@@ -31,6 +39,8 @@ SETTLE_TOLERANCE = 1e-2
 SETTLE_DAMPING = 5000.0
 SETTLE_STEPS = 20_000
 MAX_CORRECTIONS = 6
+#: string-string friction while the bed settles [-]
+SETTLE_FRICTION = STRING_STRING_FRICTION
 
 
 @dataclass(frozen=True)
@@ -91,7 +101,7 @@ def settle(spec: StringBedSpec, mesh: StringBedMesh, *, threads: int = 0) -> tup
     x = mesh.node_x
     steps, corrections = 0, 0
     while True:
-        model = bed_model(spec, mesh, rest)
+        model = bed_model(spec, mesh, rest, friction=SETTLE_FRICTION)
         x, report = model.relax(node_x=x, tolerance=SETTLE_TOLERANCE, max_steps=SETTLE_STEPS, damping=SETTLE_DAMPING,
                                 dt_scale=0.9, threads=threads)
         steps += int(report["steps"])
@@ -110,7 +120,8 @@ def settle(spec: StringBedSpec, mesh: StringBedMesh, *, threads: int = 0) -> tup
 def build_stringbed(spec: StringBedSpec, *, threads: int = 0, use_cache: bool = True) -> StringBed:
     """Mesh, tension and settle (or load the settled bed from the cache)."""
     mesh = stringbed_mesh(spec)
-    key = cache.key_of({"kind": "stringbed", "spec": repr(spec), "node_x": mesh.node_x, "cables": mesh.cable_nodes,
+    strung = dataclasses.replace(spec, string_friction=SETTLE_FRICTION)
+    key = cache.key_of({"kind": "stringbed", "spec": repr(strung), "node_x": mesh.node_x, "cables": mesh.cable_nodes,
                         "tolerance": [TENSION_AIM, SETTLE_TOLERANCE, SETTLE_DAMPING, STRING_PENALTY_SCALE]})
     hit = cache.load("stringbed", key) if use_cache else None
     if hit is not None:
