@@ -12,6 +12,8 @@
 //! stiffness is k = s·min(m_ball, m_string)/Δt₀² with m the mean nodal masses and
 //! Δt₀ the first step of the run; pass 2 divides it among the points of an element.
 
+use rayon::prelude::*;
+
 use crate::contact::broad_phase::{aabb_of, Candidates, Verlet};
 use crate::contact::closest::{point_segment, point_triangle};
 use crate::contact::friction::coulomb;
@@ -168,6 +170,53 @@ fn closest_on_face(p: Vec3, q: [Vec3; 4]) -> (f64, Vec3, [f64; 4]) {
     best
 }
 
+/// A contact point of pass 2: (key, distance [m], element, position along it [-],
+/// face, outward face normal, weights of the face's four nodes).
+type Point = (u64, f64, usize, f64, usize, Vec3, [f64; 4]);
+
+/// The closest face (within `reach` [m]) of each contact point of one element, from
+/// its candidate pairs `run` (element, face), in point order.
+fn closest_faces(cables: &Cables, bs: &BallStringContact, x: &[Vec3], run: &[[u32; 2]], reach: f64) -> Vec<Point> {
+    let per = bs.points_per_element;
+    let e = run[0][0] as usize;
+    let [a, b] = cables.cable_nodes[e].map(|n| x[n as usize]);
+    // (face, its nodes' positions, centroid, largest centroid-node distance [m])
+    let faces: Vec<(usize, [Vec3; 4], Vec3, f64)> = run
+        .iter()
+        .map(|&[_, f]| {
+            let quad = bs.ball_faces[f as usize].map(|n| x[n as usize]);
+            let c = (quad[0] + quad[1] + quad[2] + quad[3]) * 0.25;
+            let rho = quad.iter().map(|q| (q - c).norm()).fold(0.0, f64::max);
+            (f as usize, quad, c, rho)
+        })
+        .collect();
+    let mut order: Vec<(f64, usize)> = Vec::with_capacity(faces.len());
+    let mut points = Vec::with_capacity(per);
+    for j in 0..per {
+        let s = j as f64 / per as f64;
+        let p = a + (b - a) * s;
+        order.clear();
+        order.extend(faces.iter().enumerate().map(|(k, &(_, _, c, rho))| ((p - c).norm() - rho, k)));
+        // bounds ascending, ties by face (the run is in face order)
+        order.sort_unstable_by(|u, v| u.0.total_cmp(&v.0).then(u.1.cmp(&v.1)));
+        let mut best: Option<(f64, usize, Vec3, [f64; 4])> = None;
+        for &(bound, k) in &order {
+            if bound > reach || best.is_some_and(|(d, ..)| bound > d) {
+                break;
+            }
+            let (f, quad, ..) = faces[k];
+            let (d, n, w) = closest_on_face(p, quad);
+            if d <= reach && best.map_or(true, |(bd, bf, ..)| d < bd || (d == bd && f < bf)) {
+                best = Some((d, f, n, w));
+            }
+        }
+        if let Some((d, f, n, w)) = best {
+            points.push(((e * per + j) as u64, d, e, s, f, n, w));
+        }
+    }
+    points
+}
+
 /// Ball–string contact forces [N] into `force` at positions `x` [m], with the
 /// displacement of the last step `dx` [m] for friction.
 pub fn ball_string_forces(
@@ -186,20 +235,27 @@ pub fn ball_string_forces(
     let dt2 = st.dt_ref * st.dt_ref;
     let centre = bs.ball_nodes.iter().map(|&i| x[i as usize]).sum::<Vec3>() / bs.ball_nodes.len() as f64;
 
-    // pass 1: ball nodes against string capsules, the closest segment of each string
-    let mut near: Vec<(u64, f64, usize, usize, f64)> = st
-        .node_candidates
-        .pairs
-        .iter()
-        .map(|&[q, e]| {
-            let (i, e) = (bs.ball_nodes[q as usize] as usize, e as usize);
-            let [a, b] = cables.cable_nodes[e].map(|n| x[n as usize]);
-            let s = point_segment(x[i], a, b);
-            (key(i as u32, cables.cable_string[e]), (x[i] - a - (b - a) * s).norm(), i, e, s)
-        })
-        .collect();
-    near.sort_by(|a, b| a.0.cmp(&b.0).then(a.1.total_cmp(&b.1)).then(a.3.cmp(&b.3)));
-    near.dedup_by_key(|c| c.0);
+    // pass 1: ball nodes against string capsules, the closest segment of each string.
+    // The pairs are sorted by (node, element) and a string's elements are consecutive,
+    // so the candidates of one (node, string) are one run: keep its closest segment
+    // (ties: the lower element) without sorting every candidate.
+    let mut near: Vec<(u64, f64, usize, usize, f64)> = Vec::new();
+    for &[q, e] in &st.node_candidates.pairs {
+        let (i, e) = (bs.ball_nodes[q as usize] as usize, e as usize);
+        let [a, b] = cables.cable_nodes[e].map(|n| x[n as usize]);
+        let s = point_segment(x[i], a, b);
+        let c = (key(i as u32, cables.cable_string[e]), (x[i] - a - (b - a) * s).norm(), i, e, s);
+        match near.last_mut() {
+            Some(last) if last.0 == c.0 => {
+                if c.1 < last.1 {
+                    *last = c;
+                }
+            }
+            _ => near.push(c),
+        }
+    }
+    // one entry per key: visit them in key order
+    near.sort_unstable_by_key(|c| c.0);
     for &(k_id, _, i, e, s) in &near {
         let r = cables.radius(e);
         let [a, b] = cables.cable_nodes[e].map(|n| n as usize);
@@ -245,21 +301,32 @@ pub fn ball_string_forces(
     }
     st.node_history.commit();
 
-    // pass 2: points along the strings against the ball's faces, the closest face of each point
+    // pass 2: points along the strings against the ball's faces, the closest face of
+    // each point. The pairs are sorted by (element, face), so an element's faces are
+    // one run; each of its points keeps its closest face (ties: the lower face), and
+    // the points come out in key order. Every point of a face lies within `rho` of its
+    // centroid c, so |p - c| - rho bounds the distance from below: the faces are tried
+    // nearest bound first and the search stops at a bound past the best distance, or
+    // past `reach`, beyond which no face can touch the point (|depth| < depth_limit and
+    // lateral < r below). The chosen face and its distance are those of a full search.
     let per = bs.points_per_element;
-    let mut points: Vec<(u64, f64, usize, f64, usize, Vec3, [f64; 4])> = Vec::with_capacity(st.point_candidates.pairs.len() * per);
-    for &[e, f] in &st.point_candidates.pairs {
-        let (e, f) = (e as usize, f as usize);
-        let [a, b] = cables.cable_nodes[e].map(|n| x[n as usize]);
-        let quad = bs.ball_faces[f].map(|n| x[n as usize]);
-        for j in 0..per {
-            let s = j as f64 / per as f64;
-            let (d, n, w) = closest_on_face(a + (b - a) * s, quad);
-            points.push(((e * per + j) as u64, d, e, s, f, n, w));
-        }
+    let reach = bs.depth_limit + 2.0 * cables.strings.iter().map(|s| s.diameter).fold(0.0, f64::max);
+    let pairs = &st.point_candidates.pairs;
+    let mut runs: Vec<(usize, usize)> = Vec::new();
+    let mut start = 0;
+    while start < pairs.len() {
+        let e = pairs[start][0];
+        let end = start + pairs[start..].iter().take_while(|p| p[0] == e).count();
+        runs.push((start, end));
+        start = end;
     }
-    points.sort_by(|a, b| a.0.cmp(&b.0).then(a.1.total_cmp(&b.1)).then(a.4.cmp(&b.4)));
-    points.dedup_by_key(|c| c.0);
+    // the runs are independent; collected in run order, so the list (and every
+    // force sum below) is the same for any thread count
+    let points: Vec<_> = runs
+        .par_iter()
+        .map(|&(start, end)| closest_faces(cables, bs, x, &pairs[start..end], reach))
+        .collect::<Vec<_>>()
+        .concat();
     for &(k_id, _, e, s, f, n, w) in &points {
         let [a, b] = cables.cable_nodes[e].map(|i| i as usize);
         let p = x[a] * (1.0 - s) + x[b] * s;

@@ -141,7 +141,9 @@ pub fn string_string_forces(
             Crossing { key: key(cables.cable_string[m], cables.cable_string[c]), distance: d, main: m, cross: c, s, t }
         })
         .collect();
-    crossings.sort_by(|a, b| a.key.cmp(&b.key).then(a.distance.total_cmp(&b.distance)).then(a.main.cmp(&b.main)).then(a.cross.cmp(&b.cross)));
+    // (main, cross) is unique per candidate, so this order is total and an unstable
+    // sort gives the same list as a stable one
+    crossings.sort_unstable_by(|a, b| a.key.cmp(&b.key).then(a.distance.total_cmp(&b.distance)).then(a.main.cmp(&b.main)).then(a.cross.cmp(&b.cross)));
     crossings.dedup_by_key(|c| c.key);
 
     let mut t = ContactTotals::default();
