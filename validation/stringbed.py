@@ -112,14 +112,17 @@ def run_stringbed(mesh: str = "default", progress=print, backspins=None) -> dict
     return out
 
 
-def _distance(a: dict, b: dict) -> float:
-    """RMS difference of rebound speed [m/s] over a backspin series."""
-    return float(np.sqrt(np.mean([(p["rebound_speed"] - q["rebound_speed"]) ** 2 for p, q in zip(a["rows"], b["rows"])])))
+def _distance(a: dict, b: dict) -> dict:
+    """RMS differences over a backspin series of the rebound/inbound speed ratio [-]
+    (the locations' inbound speeds differ by up to 0.5 m/s) and of the rebound spin [rad/s]."""
+    ratio = [p["rebound_speed"] / a["speed"] - q["rebound_speed"] / b["speed"] for p, q in zip(a["rows"], b["rows"])]
+    spin = [p["rebound_spin"] - q["rebound_spin"] for p, q in zip(a["rows"], b["rows"])]
+    return {"speed_ratio": float(np.sqrt(np.mean(np.square(ratio)))), "spin": float(np.sqrt(np.mean(np.square(spin))))}
 
 
 def tip_reading(res: dict) -> dict:
-    """How the two readings of the tip's y compare with the centre and the throat (the
-    grid gives how much the rebound depends on the distance from the short axis)."""
+    """How the two readings of the tip's y compare with the centre, the throat and each
+    other (the grid gives how much the rebound depends on the distance from the short axis)."""
     loc = {s["name"]: s for s in res["head_clamped_locations"]}
     near, far = loc["tip (y 0.007)"], loc["tip (y 0.070)"]
     centre, throat = loc["centre"], loc["throat"]
@@ -127,8 +130,9 @@ def tip_reading(res: dict) -> dict:
     by_y = {}
     for y, r in zip(grid["y"], grid["rows"]):
         by_y.setdefault(y, []).append(r["rebound_speed"])
-    return {"tip_007_vs_centre_rms": _distance(near, centre), "tip_070_vs_centre_rms": _distance(far, centre),
-            "tip_070_vs_throat_rms": _distance(far, throat), "tip_007_vs_tip_070_rms": _distance(near, far),
+    return {"tip_007_vs_centre": _distance(near, centre), "tip_070_vs_centre": _distance(far, centre),
+            "tip_070_vs_throat": _distance(far, throat), "tip_007_vs_throat": _distance(near, throat),
+            "tip_007_vs_tip_070": _distance(near, far),
             "grid_mean_rebound_by_y": {f"{y:g}": float(np.mean(v)) for y, v in sorted(by_y.items())}}
 
 
@@ -198,11 +202,11 @@ def report(res: dict) -> str:
         lines += [f"### {s['name']} ({s['speed']} m/s, {s['angle']} deg, at ({s['at'][0]:.3f}, {s['at'][1]:.3f}) m)", ""]
         lines += _table(s) + ["", f"Trends: {s['trends']}", ""]
     t = res["tip_reading"]
-    lines += ["### Tip reading", "",
-              f"RMS rebound-speed difference over the backspin series: tip(0.007) vs centre "
-              f"{t['tip_007_vs_centre_rms']:.2f} m/s; tip(0.070) vs centre {t['tip_070_vs_centre_rms']:.2f} m/s; "
-              f"tip(0.070) vs throat {t['tip_070_vs_throat_rms']:.2f} m/s; grid mean rebound speed by y: "
-              f"{ {k: round(v, 2) for k, v in t['grid_mean_rebound_by_y'].items()} } m/s.", ""]
+    lines += ["### Tip reading", "", "RMS differences over the backspin series (rebound/inbound speed ratio; rebound spin):", "",
+              "| pair | speed ratio | spin [rad/s] |", "|---|---|---|"]
+    for k in ("tip_007_vs_centre", "tip_070_vs_centre", "tip_007_vs_throat", "tip_070_vs_throat", "tip_007_vs_tip_070"):
+        lines.append(f"| {k.replace('_', ' ')} | {t[k]['speed_ratio']:.4f} | {t[k]['spin']:.0f} |")
+    lines += ["", f"Grid mean rebound speed by y [m]: { {k: round(v, 2) for k, v in t['grid_mean_rebound_by_y'].items()} } m/s.", ""]
     g = res["head_clamped_grid"]
     lines += ["## head_clamped_grid: 20 m/s, 40 deg, 200 rad/s backspin", "",
               "| x [m] | y [m] | v out [m/s] | angle out [deg] | topspin out [rad/s] | normal COR | contact [ms] | energy error |",
