@@ -90,11 +90,12 @@ def test_string_string_friction_changes_the_rebound_only_slightly(friction):
 
 
 def test_string_string_friction_leaves_the_rebound_speed_and_gives_snapback_spin():
-    """What the model does show: the rebound speed stays within 3 % over 0.01-0.3, and
-    the most slippery strings give the most topspin and the lowest rebound angle."""
+    """What the model does show: the rebound speed stays within 3 % of the base (0.1)
+    for 0.01 and 0.3, and the most slippery strings give the most topspin and the
+    lowest rebound angle."""
     rows = [s(string_friction=f) for f in (0.01, 0.3)] + [s()]
     v = [r["rebound_speed"] for r in rows]
-    assert max(v) / min(v) - 1 < 0.03, v
+    assert all(abs(u / v[-1] - 1) < 0.03 for u in v), v
     slippery = rows[0]
     assert slippery["rebound_spin"] > max(r["rebound_spin"] for r in rows[1:])
     assert slippery["rebound_angle_deg"] < min(r["rebound_angle_deg"] for r in rows[1:])

@@ -51,16 +51,20 @@ KEYS = ("rebound_speed", "rebound_angle_deg", "rebound_spin", "rebound_sidespin"
 
 
 def _run(mesh: str, **kw) -> dict:
-    s = tennis.run(tennis.spec_from_dict({"kind": "racket", "ball": {"mesh": mesh}, **kw})).summary
+    """Summary figures of one shot; a run the watchdog stops is reported (every figure
+    NaN, the diagnosis under "error") so the other runs still make the report."""
+    try:
+        s = tennis.run(tennis.spec_from_dict({"kind": "racket", "ball": {"mesh": mesh}, **kw})).summary
+    except tennis.SimulationError as e:
+        return {**{k: float("nan") for k in KEYS}, "error": str(e.args[0] if e.args else e)}
     return {k: s[k] for k in KEYS}
 
 
-def _falls(values) -> bool:
+def _falls(values) -> bool | None:
+    """True when every step falls; None when a run in the series failed."""
+    if any(v != v for v in values):
+        return None
     return bool(np.all(np.diff(values) < 0))
-
-
-def _rises(values) -> bool:
-    return bool(np.all(np.diff(values) > 0))
 
 
 def _spin_series(rows: list[dict]) -> dict:
@@ -215,4 +219,12 @@ def report(res: dict) -> str:
         lines.append(f"| {x:.3f} | {y:.3f} | {r['rebound_speed']:.2f} | {r['rebound_angle_deg']:.1f} | "
                      f"{r['rebound_spin']:.0f} | {r['normal_cor']:.3f} | {r['contact_time_ms']:.2f} | {r['energy_error']:.2%} |")
     lines.append("")
+    failed = [(s["name"], b, r["error"]) for key in ("stringbed_head_clamped", "head_clamped_locations")
+              for s in res[key] for b, r in zip(s["backspin"], s["rows"]) if "error" in r]
+    failed += [(f"grid ({x:.3f}, {y:.3f})", g["backspin"], r["error"]) for x, y, r in zip(g["x"], g["y"], g["rows"])
+               if "error" in r]
+    if failed:
+        lines += ["## Runs stopped by the watchdog (NaN above)", ""]
+        lines += [f"- {name}, backspin {b:g} rad/s: {err}" for name, b, err in failed]
+        lines.append("")
     return "\n".join(lines)
