@@ -116,3 +116,12 @@ def test_racket_plot_writes_a_png(tmp_path):
     r = tennis.run(spec)
     r.plot(tmp_path / "racket.png")
     assert (tmp_path / "racket.png").stat().st_size > 10_000
+
+
+def test_racket_impact_is_bit_identical_for_one_and_two_threads():
+    spec = tennis.spec_from_dict({"kind": "racket", "speed": 15.0, "angle": 40.0, "spin": -200.0,
+                                  "at": [0.029, -0.017], "mesh": "coarse"})
+    a, b = tennis.run(spec, threads=1), tennis.run(spec, threads=2)
+    assert a.summary["threads"] == 1 and b.summary["threads"] == 2
+    for key in ("com_v", "omega", "normal_force", "tangential_force", "bed_deflection", "energy"):
+        np.testing.assert_array_equal(a.history[key], b.history[key], err_msg=key)

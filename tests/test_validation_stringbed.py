@@ -42,8 +42,11 @@ def test_every_reference_series_is_listed():
 
 def test_report_and_plots_are_written(tmp_path):
     res = _fake_results()
+    stopped = {**{k: float("nan") for k in stringbed.KEYS}, "error": "simulation diverged (energy growth)"}
+    res["stringbed_head_clamped"][3]["rows"][0] = stopped
     text = stringbed.report(res)
     assert "Tip reading" in text and "head_clamped_grid" in text and text.count("| 600 |") == 11
+    assert "Runs stopped by the watchdog" in text and "s3, backspin 0" in text
     assert res["tip_reading"]["tip_007_vs_tip_070"]["speed_ratio"] > 0.0
     names = stringbed.plots(res, tmp_path)
     assert all((tmp_path / n).stat().st_size > 5000 for n in names)

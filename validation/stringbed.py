@@ -60,6 +60,10 @@ def _run(mesh: str, **kw) -> dict:
     return {k: s[k] for k in KEYS}
 
 
+def _show(rows: list[dict], key: str, digits: int) -> str:
+    return "[" + ", ".join(f"{r[key]:.{digits}f}" for r in rows) + "]"
+
+
 def _falls(values) -> bool | None:
     """True when every step falls; None when a run in the series failed."""
     if any(v != v for v in values):
@@ -86,8 +90,8 @@ def run_stringbed(mesh: str = "default", progress=print, backspins=None) -> dict
         series.append({"name": name, "speed": sc["speed"][i], "angle": sc["angle"][i],
                        "at": [sc["offset_from_long_axis"][i], 0.0], "backspin": backspins, "rows": rows,
                        "trends": _spin_series(rows)})
-        progress(f"stringbed {name}: rebound {[round(r['rebound_speed'], 2) for r in rows]} m/s, "
-                 f"spin {[round(r['rebound_spin']) for r in rows]} rad/s")
+        progress(f"stringbed {name}: rebound {_show(rows, 'rebound_speed', 2)} m/s, "
+                 f"spin {_show(rows, 'rebound_spin', 0)} rad/s")
     out["stringbed_head_clamped"] = series
     # speed falls with inbound angle: the three 20 m/s series at 57.6, 37.7, 18.3 deg
     at20 = sorted((s for s in series if s["name"].startswith("20 ")), key=lambda s: s["angle"])
@@ -102,8 +106,8 @@ def run_stringbed(mesh: str = "default", progress=print, backspins=None) -> dict
         locations.append({"name": name, "speed": sc["speed"][i], "angle": sc["angle"][i],
                           "at": [sc["x"][i], sc["y"][i]], "backspin": backspins, "rows": rows,
                           "trends": _spin_series(rows)})
-        progress(f"head_clamped {name}: rebound {[round(r['rebound_speed'], 2) for r in rows]} m/s, "
-                 f"spin {[round(r['rebound_spin']) for r in rows]} rad/s")
+        progress(f"head_clamped {name}: rebound {_show(rows, 'rebound_speed', 2)} m/s, "
+                 f"spin {_show(rows, 'rebound_spin', 0)} rad/s")
     out["head_clamped_locations"] = locations
 
     sc = HEAD_CLAMPED_GRID
@@ -111,7 +115,7 @@ def run_stringbed(mesh: str = "default", progress=print, backspins=None) -> dict
             for x, y in zip(sc["x"], sc["y"])]
     out["head_clamped_grid"] = {"x": sc["x"], "y": sc["y"], "speed": sc["speed"], "angle": sc["angle"],
                                 "backspin": sc["backspin"], "rows": grid}
-    progress(f"head_clamped_grid: rebound {[round(r['rebound_speed'], 2) for r in grid]} m/s")
+    progress(f"head_clamped_grid: rebound {_show(grid, 'rebound_speed', 2)} m/s")
     out["tip_reading"] = tip_reading(out)
     return out
 
