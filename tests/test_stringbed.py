@@ -123,5 +123,7 @@ def test_racket_impact_is_bit_identical_for_one_and_two_threads():
                                   "at": [0.029, -0.017], "mesh": "coarse"})
     a, b = tennis.run(spec, threads=1), tennis.run(spec, threads=2)
     assert a.summary["threads"] == 1 and b.summary["threads"] == 2
-    for key in ("com_v", "omega", "normal_force", "tangential_force", "bed_deflection", "energy"):
+    for key in ("com_v", "omega", "normal_force", "tangential_force", "bed_deflection"):
         np.testing.assert_array_equal(a.history[key], b.history[key], err_msg=key)
+    for key, values in a.history["energy"].items():
+        np.testing.assert_array_equal(values, b.history["energy"][key], err_msg=f"energy {key}")
