@@ -126,23 +126,24 @@ pub fn hex_kernel(
     let rate = l_vel.trace();
     let volume = j * reference.volume;
     let length = dilatational_length(reference, &f_inv);
-    let c = (modulus / part.density).sqrt();
+    // The reference density with the current length: for a crushed felt this is
+    // a step 1/λ shorter than the exact uniaxial limit (reference length over
+    // reference wave speed), but both that limit and the current density's √J
+    // shorter one let string-bed impacts grow energy where strings crush the felt
+    // (5 of 53 validation runs), so the conservative step stays until the mode that
+    // needs it is found.
+    let density = part.density;
+    let c = (modulus / density).sqrt();
     let mut q_speed = 0.0;
-    // The foam works in nominal stress: its stiffness is tangent · V₀Σ|Bₐ|² with the
-    // reference gradients, so its step length is the reference one (a crushed felt
-    // element is thin, but no stiffer per unit reference length than its tangent).
-    let mut step_length = length;
     if let Material::Foam(foam) = &part.material {
         if foam.viscosity > 0.0 || foam.viscosity_quadratic > 0.0 {
             let d = (l_vel + l_vel.transpose()) * 0.5;
             let (sigma, power, eta) = foam.viscous_stress(&d);
             tau += sigma * j;
             out.viscous_power += power * volume;
-            // a viscous stress η D damps the dilatational mode with ζ = q/c,
-            // q = η J l₀/(ρ₀ l²) (l₀, l: reference and current lengths; = η/(ρ₀ l)
-            // in uniaxial compression), and the step is l₀/(q + √(q² + c²))
-            step_length = dilatational_length(reference, &Mat3::identity());
-            q_speed += eta * j * step_length / (part.density * length * length);
+            // a viscous stress η D shortens the step as a linear bulk viscosity of
+            // the same size would: q = η/(ρ l)
+            q_speed += eta / (density * length);
         }
     }
     if rate < 0.0 {
@@ -151,10 +152,7 @@ pub fn hex_kernel(
         out.viscous_power += -q * rate * volume;
         q_speed += part.bulk_linear * c + part.bulk_quadratic * part.bulk_quadratic * length * rate.abs();
     }
-    if let Material::Foam(_) = &part.material {
-        step_length = dilatational_length(reference, &Mat3::identity());
-    }
-    out.dt = step_length / (q_speed + (q_speed * q_speed + c * c).sqrt());
+    out.dt = length / (q_speed + (q_speed * q_speed + c * c).sqrt());
     let p = tau * f_inv.transpose();
     *force = [Vec3::zeros(); 8];
     reference.stress_forces(&p, force);
