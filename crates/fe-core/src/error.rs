@@ -25,6 +25,8 @@ pub enum DivergenceKind {
     EnergyGrowth,
     /// The stable time step collapsed below the allowed minimum.
     TimeStepCollapse,
+    /// A frame mode is too fast for the step (ω_max Δt past the modal limit).
+    FrameModeStep,
 }
 
 /// A diverging simulation: when, where and why.
@@ -51,6 +53,7 @@ impl fmt::Display for SimulationError {
             DivergenceKind::InvertedElement => "inverted element",
             DivergenceKind::EnergyGrowth => "energy growth",
             DivergenceKind::TimeStepCollapse => "time-step collapse",
+            DivergenceKind::FrameModeStep => "frame mode too fast for the step",
         };
         write!(f, "simulation diverged ({what}) at t = {:.4} ms, step {}", self.time * 1e3, self.step)?;
         if let Some(p) = &self.part {

@@ -12,6 +12,7 @@ pub mod contact;
 pub mod element;
 pub mod error;
 pub mod fixtures;
+pub mod frame;
 pub mod gas;
 pub mod material;
 pub mod mesh;

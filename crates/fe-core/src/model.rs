@@ -7,6 +7,7 @@ use crate::contact::string_string::{StringContact, StringContactInput};
 use crate::element::cable::{CableInput, Cables};
 use crate::element::hex8::HexReference;
 use crate::error::ModelError;
+use crate::frame::{Frame, FrameInput};
 use crate::gas::Gas;
 use crate::material::{Material, PRONY_MAX_TERMS};
 use crate::Vec3;
@@ -62,6 +63,8 @@ pub struct ModelInput {
     pub string_contact: Option<StringContactInput>,
     /// Contact between the ball's outer surface and the strings.
     pub ball_string: Option<BallStringInput>,
+    /// The racket frame driving string-end nodes (rigid body + elastic modes).
+    pub frame: Option<FrameInput>,
 }
 
 /// The compiled model. Built once, shared read-only by every pass.
@@ -93,6 +96,8 @@ pub struct Model {
     pub node_load: Vec<(u32, Vec3)>,
     pub string_contact: Option<StringContact>,
     pub ball_string: Option<BallStringContact>,
+    /// The racket frame: its nodes are also marked in `node_fixed` (no nodal integration).
+    pub frame: Option<Frame>,
     /// Nodes of the solid elements (the ball), ascending: its centre of mass,
     /// spin and extent are taken over them (over every node when there are none).
     pub body_nodes: Vec<u32>,
@@ -225,6 +230,23 @@ impl Model {
             node_fixed[i as usize] = true;
         }
         let fixed_nodes: Vec<u32> = (0..n as u32).filter(|&i| node_fixed[i as usize]).collect();
+        let frame = match input.frame {
+            Some(f) => Some(Frame::new(f, n)?),
+            None => None,
+        };
+        if let Some(f) = &frame {
+            if let Some(&i) = f.frame_nodes.iter().find(|&&i| node_fixed[i as usize]) {
+                return err(format!("node {i} is both in fixed_nodes and in the frame's frame_nodes: give it to one"));
+            }
+            let mut in_hex = vec![false; n];
+            input.hex_nodes.iter().flatten().for_each(|&i| in_hex[i as usize] = true);
+            if let Some(&i) = f.frame_nodes.iter().find(|&&i| in_hex[i as usize]) {
+                return err(format!("frame frame_nodes names node {i} of a hexahedron: the frame drives string ends only"));
+            }
+            for &i in &f.frame_nodes {
+                node_fixed[i as usize] = true;
+            }
+        }
         for (i, f) in &input.node_load {
             if *i as usize >= n || !(f.x.is_finite() && f.y.is_finite() && f.z.is_finite()) {
                 return err(format!("node_load on node {i}: needs a node below {n} and a finite force [N]"));
@@ -289,6 +311,7 @@ impl Model {
             node_load: input.node_load,
             string_contact,
             ball_string,
+            frame,
             body_nodes,
         })
     }

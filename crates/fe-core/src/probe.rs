@@ -35,6 +35,13 @@ pub struct History {
     pub energy: Vec<Energy>,
     /// Time step in use [s].
     pub dt: Vec<f64>,
+    /// Racket frame centre of mass [m], its velocity [m/s] and angular velocity [rad/s]
+    /// (zeros without a frame).
+    pub frame_com_x: Vec<Vec3>,
+    pub frame_com_v: Vec<Vec3>,
+    pub frame_omega: Vec<Vec3>,
+    /// Modal coordinates of the frame [kg^½ m], one vector of mode_count per output time.
+    pub frame_q: Vec<Vec<f64>>,
 }
 
 /// What one output time records.
@@ -54,6 +61,10 @@ pub struct Sample {
     pub gas_volume: f64,
     pub energy: Energy,
     pub dt: f64,
+    pub frame_com_x: Vec3,
+    pub frame_com_v: Vec3,
+    pub frame_omega: Vec3,
+    pub frame_q: Vec<f64>,
 }
 
 impl History {
@@ -73,6 +84,10 @@ impl History {
         self.gas_volume.push(s.gas_volume);
         self.energy.push(s.energy);
         self.dt.push(s.dt);
+        self.frame_com_x.push(s.frame_com_x);
+        self.frame_com_v.push(s.frame_com_v);
+        self.frame_omega.push(s.frame_omega);
+        self.frame_q.push(s.frame_q);
     }
 
     pub fn len(&self) -> usize {

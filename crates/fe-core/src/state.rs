@@ -5,6 +5,7 @@ use crate::contact::ball_string::BallStringState;
 use crate::contact::plane::PlaneState;
 use crate::contact::string_string::StringContactState;
 use crate::element::hex8::HourglassHistory;
+use crate::frame::FrameState;
 use crate::material::PRONY_MAX_TERMS;
 use crate::model::Model;
 use crate::{Mat3, Vec3};
@@ -50,12 +51,21 @@ pub struct Energy {
     pub friction: f64,
     /// Work done on the model by external loads.
     pub external: f64,
+    /// Kinetic energy of the racket frame: rigid body + modes.
+    pub frame_kinetic: f64,
+    /// Elastic energy of the frame: modal strain + grip springs.
+    pub frame_elastic: f64,
+    /// Energy dissipated by the frame: modal damping, grip dampers, grip torque.
+    pub frame_dissipated: f64,
 }
 
 impl Energy {
     /// Everything the model holds or has lost, minus what was put in from outside.
     pub fn total(&self) -> f64 {
         self.kinetic + self.internal + self.hourglass + self.gas + self.contact + self.friction - self.external
+            + self.frame_kinetic
+            + self.frame_elastic
+            + self.frame_dissipated
     }
 
     /// Internal energy dissipated by viscoelasticity and foam hysteresis
@@ -84,6 +94,8 @@ pub struct State {
     pub string_contact: Option<StringContactState>,
     /// Ball–string contact candidates and history (set up at the start of a run).
     pub ball_string: Option<BallStringState>,
+    /// Racket frame motion, when the model has a frame (set up at the start of a run).
+    pub frame: Option<FrameState>,
     pub energy: Energy,
 }
 
@@ -99,6 +111,7 @@ impl State {
             plane: None,
             string_contact: model.string_contact.as_ref().map(StringContactState::new),
             ball_string: None,
+            frame: None,
             energy: Energy::default(),
         }
     }

@@ -16,6 +16,7 @@ use crate::contact::plane::PlaneState;
 use crate::element::cable::string_tensions;
 use crate::element::solid::SolidOptions;
 use crate::error::{DivergenceKind, SimulationError};
+use crate::frame::{FrameState, MODE_STEP_LIMIT};
 use crate::model::Model;
 use crate::probe::{History, Sample};
 use crate::state::State;
@@ -126,8 +127,21 @@ fn friction_dissipated(state: &State) -> f64 {
 fn update_energy(model: &Model, state: &mut State, t: &PassTotals, acc: &Accounts, dt: f64) {
     let dissipated = friction_dissipated(state);
     let external = load_work(model, &state.node_x, &acc.x_start);
+    let (frame_kinetic, frame_elastic, frame_dissipated) = match (&model.frame, &state.frame) {
+        (Some(f), Some(s)) => {
+            let (k, el) = s.energy(f);
+            (k, el, s.dissipated)
+        }
+        _ => (0.0, 0.0, 0.0),
+    };
     let e = &mut state.energy;
-    e.kinetic = 0.5 * state.node_v.iter().zip(&model.node_mass).map(|(v, m)| m * v.norm_squared()).sum::<f64>();
+    // held and frame-driven nodes carry no kinetic energy of their own: the frame's
+    // mass (its rigid body and modes) stands for theirs
+    e.kinetic = 0.5
+        * (0..model.node_count()).filter(|&i| !model.node_fixed[i]).map(|i| model.node_mass[i] * state.node_v[i].norm_squared()).sum::<f64>();
+    e.frame_kinetic = frame_kinetic;
+    e.frame_elastic = frame_elastic;
+    e.frame_dissipated = frame_dissipated;
     e.hourglass = t.hourglass_energy - acc.hourglass_start;
     let cable = t.cable_energy - acc.cable_start;
     e.internal = -acc.work_solid - e.hourglass + cable;
@@ -155,6 +169,13 @@ pub fn run(model: &Model, state: &mut State, opts: &RunOptions) -> Result<RunOut
     let mut clock = [0.0f64; 5];
     for &i in &model.fixed_nodes {
         state.node_v[i as usize] = Vec3::zeros();
+    }
+    if let Some(frame) = &model.frame {
+        if state.frame.is_none() {
+            state.frame = Some(FrameState::new(frame, &state.node_x, Vec3::zeros(), Vec3::zeros()));
+        }
+        let fs = state.frame.as_ref().expect("set just above");
+        fs.place_nodes(frame, &mut state.node_x, &mut state.node_v);
     }
 
     watchdog::check_finite(model, state, |_| Vec3::zeros())?;
@@ -244,7 +265,12 @@ pub fn run(model: &Model, state: &mut State, opts: &RunOptions) -> Result<RunOut
                 tension_change = tension_change.max(t - t0);
             }
             let on_ball = totals.ball_string.ball_normal + totals.ball_string.ball_friction;
-            let frame_force: Vec3 = model.fixed_nodes.iter().map(|&i| forces.total(i as usize)).sum();
+            let frame_nodes = model.frame.as_ref().map_or(&[][..], |f| &f.frame_nodes[..]);
+            let frame_force: Vec3 = model.fixed_nodes.iter().chain(frame_nodes).map(|&i| forces.total(i as usize)).sum();
+            let (frame_com_x, frame_com_v, frame_omega, frame_q) = match &state.frame {
+                Some(s) => (s.com_x, s.com_v, s.omega, s.mode_q.clone()),
+                None => (Vec3::zeros(), Vec3::zeros(), Vec3::zeros(), vec![]),
+            };
             history.push(Sample {
                 time: state.time,
                 normal_force: totals.plane.normal_force + on_ball.dot(&normal),
@@ -261,6 +287,10 @@ pub fn run(model: &Model, state: &mut State, opts: &RunOptions) -> Result<RunOut
                 gas_volume: totals.gas_volume,
                 energy: state.energy,
                 dt,
+                frame_com_x,
+                frame_com_v,
+                frame_omega,
+                frame_q,
             });
             next_output += opts.output_interval;
         }
@@ -273,6 +303,23 @@ pub fn run(model: &Model, state: &mut State, opts: &RunOptions) -> Result<RunOut
             break;
         }
 
+        if let Some(frame) = &model.frame {
+            if frame.omega_max() * dt >= MODE_STEP_LIMIT {
+                return Err(SimulationError {
+                    kind: DivergenceKind::FrameModeStep,
+                    time: state.time,
+                    step: state.step,
+                    part: None,
+                    element: None,
+                    node: None,
+                    detail: format!(
+                        "frame mode at {:.0} Hz times the step {dt:.3e} s gives omega*dt = {:.2}, allowed < {MODE_STEP_LIMIT}: keep fewer modes",
+                        frame.omega_max() / (2.0 * std::f64::consts::PI),
+                        frame.omega_max() * dt
+                    ),
+                });
+            }
+        }
         // integrate
         let t0 = std::time::Instant::now();
         let h = if state.step == 0 { 0.5 * dt } else { 0.5 * (dt_prev + dt) };
@@ -284,6 +331,16 @@ pub fn run(model: &Model, state: &mut State, opts: &RunOptions) -> Result<RunOut
             state.node_v[i] += a * h;
             dx[i] = state.node_v[i] * dt;
             state.node_x[i] += dx[i];
+        }
+        if let (Some(frame), Some(fs)) = (&model.frame, state.frame.as_mut()) {
+            let loads = fs.loads(frame, |i| forces.total(i));
+            fs.advance(frame, &loads, h, dt);
+            for (k, &i) in frame.frame_nodes.iter().enumerate() {
+                let (x, v) = fs.node(frame, k);
+                dx[i as usize] = x - state.node_x[i as usize];
+                state.node_x[i as usize] = x;
+                state.node_v[i as usize] = v;
+            }
         }
         state.time += dt;
         state.step += 1;

@@ -1,0 +1,193 @@
+//! The frame's motion: rigid body (centre of mass, orientation, angular velocity)
+//! and modal coordinates, advanced by the same staggered central difference as the
+//! nodes: velocities at half steps, positions at whole steps.
+
+use super::Frame;
+use crate::{Mat3, Vec3};
+
+/// Angular speed [rad/s] below which the resistive grip torque falls off linearly,
+/// so that it stops the rotation instead of chattering about zero.
+pub const GRIP_TORQUE_OMEGA: f64 = 1.0;
+
+/// Everything about the frame that evolves.
+#[derive(Debug, Clone, PartialEq)]
+pub struct FrameState {
+    /// Centre of mass [m].
+    pub com_x: Vec3,
+    /// Centre-of-mass velocity [m/s] at the last half step.
+    pub com_v: Vec3,
+    /// Orientation: body (start) frame to model frame [-].
+    pub rotation: Mat3,
+    /// Angular velocity [rad/s] in the model frame at the last half step.
+    pub omega: Vec3,
+    /// Modal coordinates [kg^½ m], one per mode.
+    pub mode_q: Vec<f64>,
+    /// Modal velocities [kg^½ m/s] at the last half step, one per mode.
+    pub mode_qd: Vec<f64>,
+    /// Offsets of the frame nodes from the centre of mass [m], body frame, one per frame node.
+    pub node_r: Vec<Vec3>,
+    /// Offsets of the grip points from the centre of mass [m], body frame, one per grip point.
+    pub grip_r: Vec<Vec3>,
+    /// Where the hand holds each grip point [m], model frame, one per grip point.
+    pub grip_anchor: Vec<Vec3>,
+    /// Energy dissipated by modal damping, grip dampers and the grip torque [J].
+    pub dissipated: f64,
+}
+
+/// The loads on the frame at one instant.
+#[derive(Debug, Clone, PartialEq)]
+pub struct FrameLoads {
+    /// Resultant force [N] and torque about the centre of mass [N m], model frame.
+    pub force: Vec3,
+    pub torque: Vec3,
+    /// Generalised force on each mode [kg^½ m/s²].
+    pub modal: Vec<f64>,
+}
+
+impl FrameState {
+    /// The frame at the start of a run, its nodes at `node_x` [m] (one per model node),
+    /// moving rigidly with centre-of-mass velocity `com_v` [m/s] and angular velocity
+    /// `omega` [rad/s] (both zero on a clamped mount).
+    pub fn new(frame: &Frame, node_x: &[Vec3], com_v: Vec3, omega: Vec3) -> Self {
+        let (com_v, omega) = if frame.rigid_moves() { (com_v, omega) } else { (Vec3::zeros(), Vec3::zeros()) };
+        let grip_x = frame.grip.as_ref().map_or(vec![], |g| g.grip_x.clone());
+        Self {
+            com_x: frame.com,
+            com_v,
+            rotation: Mat3::identity(),
+            omega,
+            mode_q: vec![0.0; frame.mode_count()],
+            mode_qd: vec![0.0; frame.mode_count()],
+            node_r: frame.frame_nodes.iter().map(|&i| node_x[i as usize] - frame.com).collect(),
+            grip_r: grip_x.iter().map(|x| x - frame.com).collect(),
+            grip_anchor: grip_x,
+            dissipated: 0.0,
+        }
+    }
+
+    /// Position [m] and velocity [m/s] of a point with body offset `r` and mode
+    /// translations `shape(j)` [kg^-½].
+    fn point(&self, r: Vec3, shape: impl Fn(usize) -> Vec3) -> (Vec3, Vec3) {
+        let mut u = r;
+        let mut ud = Vec3::zeros();
+        for (j, (q, qd)) in self.mode_q.iter().zip(&self.mode_qd).enumerate() {
+            let s = shape(j);
+            u += s * *q;
+            ud += s * *qd;
+        }
+        let arm = self.rotation * u;
+        (self.com_x + arm, self.com_v + self.omega.cross(&arm) + self.rotation * ud)
+    }
+
+    /// Position [m] and velocity [m/s] of frame node `k` (index into `frame_nodes`).
+    pub fn node(&self, frame: &Frame, k: usize) -> (Vec3, Vec3) {
+        self.point(self.node_r[k], |j| frame.node_shape[j][k])
+    }
+
+    /// Position [m] and velocity [m/s] of grip point `g`.
+    fn grip_point(&self, frame: &Frame, g: usize) -> (Vec3, Vec3) {
+        let grip = frame.grip.as_ref().expect("grip points exist only with a grip");
+        self.point(self.grip_r[g], |j| grip.grip_shape[j][g])
+    }
+
+    /// Write the frame nodes' positions and velocities into the node arrays.
+    pub fn place_nodes(&self, frame: &Frame, node_x: &mut [Vec3], node_v: &mut [Vec3]) {
+        for (k, &i) in frame.frame_nodes.iter().enumerate() {
+            let (x, v) = self.node(frame, k);
+            node_x[i as usize] = x;
+            node_v[i as usize] = v;
+        }
+    }
+
+    /// Inertia tensor about the centre of mass in the model frame [kg m²].
+    pub fn inertia_now(&self, frame: &Frame) -> Mat3 {
+        self.rotation * frame.inertia * self.rotation.transpose()
+    }
+
+    /// Loads on the frame from forces `node_force(i)` [N] on the model's nodes, plus
+    /// the grip (springs at the current positions, dampers and torque at the half-step
+    /// velocities). Summed in frame-node order, so the result does not depend on threads.
+    pub fn loads(&self, frame: &Frame, node_force: impl Fn(usize) -> Vec3) -> FrameLoads {
+        let rt = self.rotation.transpose();
+        let mut out = FrameLoads { force: Vec3::zeros(), torque: Vec3::zeros(), modal: vec![0.0; frame.mode_count()] };
+        let add = |out: &mut FrameLoads, x: Vec3, f: Vec3, shape: &dyn Fn(usize) -> Vec3| {
+            out.force += f;
+            out.torque += (x - self.com_x).cross(&f);
+            let fb = rt * f;
+            for (j, q) in out.modal.iter_mut().enumerate() {
+                *q += shape(j).dot(&fb);
+            }
+        };
+        for (k, &i) in frame.frame_nodes.iter().enumerate() {
+            let (x, _) = self.node(frame, k);
+            add(&mut out, x, node_force(i as usize), &|j| frame.node_shape[j][k]);
+        }
+        if let Some(grip) = &frame.grip {
+            for g in 0..grip.grip_x.len() {
+                let (x, v) = self.grip_point(frame, g);
+                let f = -(x - self.grip_anchor[g]) * grip.grip_stiffness - v * grip.grip_damping;
+                add(&mut out, x, f, &|j| grip.grip_shape[j][g]);
+            }
+            out.torque += self.grip_torque(grip.grip_torque);
+        }
+        out
+    }
+
+    /// Resistive wrist torque [N m]: −T ω/|ω|, linear below GRIP_TORQUE_OMEGA.
+    fn grip_torque(&self, limit: f64) -> Vec3 {
+        -self.omega * (limit / self.omega.norm().max(GRIP_TORQUE_OMEGA))
+    }
+
+    /// Advance by one step: velocities by `h` [s] (the mean of the steps either side),
+    /// positions by `dt` [s], under `loads` taken at the current positions.
+    pub fn advance(&mut self, frame: &Frame, loads: &FrameLoads, h: f64, dt: f64) {
+        let grip_before: Vec<(Vec3, Vec3)> = frame.grip.as_ref().map_or(vec![], |g| (0..g.grip_x.len()).map(|i| self.grip_point(frame, i)).collect());
+        let grip_torque = frame.grip.as_ref().map_or(Vec3::zeros(), |g| self.grip_torque(g.grip_torque));
+        if frame.rigid_moves() {
+            self.com_v += loads.force * (h / frame.mass);
+            self.com_x += self.com_v * dt;
+            let inertia = self.inertia_now(frame);
+            let momentum = inertia * self.omega + loads.torque * h;
+            self.omega = inertia.try_inverse().map_or(Vec3::zeros(), |inv| inv * momentum);
+            self.rotation = rotation_of(self.omega * dt) * self.rotation;
+            self.dissipated -= grip_torque.dot(&self.omega) * dt;
+        }
+        for j in 0..frame.mode_count() {
+            let (w, z) = (frame.mode_omega[j], frame.mode_damping[j]);
+            let damping = 2.0 * z * w * self.mode_qd[j];
+            self.mode_qd[j] += (loads.modal[j] - w * w * self.mode_q[j] - damping) * h;
+            self.mode_q[j] += self.mode_qd[j] * dt;
+            // work of the damping force over the displacement just taken
+            self.dissipated += damping * self.mode_qd[j] * dt;
+        }
+        if let Some(grip) = &frame.grip {
+            for (g, (x_old, v_old)) in grip_before.iter().enumerate() {
+                let (x_new, _) = self.grip_point(frame, g);
+                self.dissipated += grip.grip_damping * v_old.dot(&(x_new - x_old));
+            }
+        }
+    }
+
+    /// (kinetic [J], elastic: modal strain + grip springs [J]) of the frame.
+    pub fn energy(&self, frame: &Frame) -> (f64, f64) {
+        let rigid = 0.5 * frame.mass * self.com_v.norm_squared() + 0.5 * self.omega.dot(&(self.inertia_now(frame) * self.omega));
+        let modal_kinetic = 0.5 * self.mode_qd.iter().map(|v| v * v).sum::<f64>();
+        let mut strain: f64 = self.mode_q.iter().zip(&frame.mode_omega).map(|(q, w)| 0.5 * w * w * q * q).sum();
+        if let Some(grip) = &frame.grip {
+            for g in 0..grip.grip_x.len() {
+                let (x, _) = self.grip_point(frame, g);
+                strain += 0.5 * grip.grip_stiffness * (x - self.grip_anchor[g]).norm_squared();
+            }
+        }
+        (rigid + modal_kinetic, strain)
+    }
+}
+
+/// Rotation matrix of the rotation vector `phi` [rad] (Rodrigues).
+pub fn rotation_of(phi: Vec3) -> Mat3 {
+    let angle = phi.norm();
+    if angle < 1e-300 {
+        return Mat3::identity();
+    }
+    nalgebra::Rotation3::from_scaled_axis(phi).into_inner()
+}

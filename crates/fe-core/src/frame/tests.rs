@@ -1,0 +1,154 @@
+//! Frame invariants on a single pretensioned string across the frame, plucked in its
+//! middle: momentum and energy of string + free frame, clamped frame = fixed ends,
+//! modal frequency, grip dissipation.
+
+use super::*;
+use crate::element::cable::{CableInput, StringFamily, StringInput};
+use crate::model::{Model, ModelInput};
+use crate::solver::{run, RunOptions};
+use crate::state::State;
+
+const ELEMENTS: usize = 10;
+const SPAN: f64 = 0.2;
+
+fn string_input() -> (Vec<Vec3>, CableInput) {
+    let x: Vec<Vec3> = (0..=ELEMENTS).map(|k| Vec3::new(SPAN * k as f64 / ELEMENTS as f64 - 0.5 * SPAN, 0.03, 0.0)).collect();
+    let cables = CableInput {
+        cable_nodes: (0..ELEMENTS as u32).map(|e| [e, e + 1]).collect(),
+        cable_string: vec![0; ELEMENTS],
+        // 0.5 % strain: about 50 N in a 1.3 mm nylon string
+        cable_rest_length: vec![SPAN / ELEMENTS as f64 / 1.005; ELEMENTS],
+        strings: vec![StringInput { name: "s".into(), family: StringFamily::Main, diameter: 1.3e-3, density: 1100.0, modulus: 6e9 }],
+    };
+    (x, cables)
+}
+
+fn frame_input(mount: FrameMount, modes: usize) -> FrameInput {
+    let shape = |j: usize| vec![Vec3::new(0.0, 0.3 * j as f64, 1.0 + j as f64), Vec3::new(0.1, 0.0, -0.5 - j as f64)];
+    FrameInput {
+        mount,
+        mass: 0.05,
+        com: Vec3::new(0.0, -0.1, 0.0),
+        inertia: Mat3::from_diagonal(&Vec3::new(2e-4, 5e-5, 2.5e-4)),
+        frame_nodes: vec![0, ELEMENTS as u32],
+        node_shape: (0..modes).map(shape).collect(),
+        mode_frequency: (0..modes).map(|j| 150.0 * (j + 1) as f64).collect(),
+        mode_damping: vec![0.0; modes],
+        grip: None,
+    }
+}
+
+fn model(frame: Option<FrameInput>, fixed: bool) -> Model {
+    let (x, cables) = string_input();
+    Model::new(ModelInput {
+        node_x: x,
+        cables: Some(cables),
+        fixed_nodes: if fixed { vec![0, ELEMENTS as u32] } else { vec![] },
+        frame,
+        ..Default::default()
+    })
+    .expect("string model compiles")
+}
+
+fn plucked(model: &Model) -> State {
+    let mut s = State::new(model);
+    for i in 1..ELEMENTS {
+        let u = (std::f64::consts::PI * i as f64 / ELEMENTS as f64).sin();
+        s.node_v[i] = Vec3::new(0.0, 0.0, 3.0 * u);
+    }
+    s
+}
+
+fn opts(end_time: f64) -> RunOptions {
+    RunOptions { end_time, output_interval: 1e-5, separation_time: 0.0, ..Default::default() }
+}
+
+fn momentum(model: &Model, s: &State) -> Vec3 {
+    let nodes: Vec3 = (0..model.node_count()).filter(|&i| !model.node_fixed[i]).map(|i| s.node_v[i] * model.node_mass[i]).sum();
+    let f = model.frame.as_ref().unwrap();
+    nodes + s.frame.as_ref().unwrap().com_v * f.mass
+}
+
+#[test]
+fn free_frame_conserves_momentum_and_energy() {
+    let m = model(Some(frame_input(FrameMount::Free, 3)), false);
+    let mut s = plucked(&m);
+    let p0 = momentum(&m, &{
+        let mut s0 = s.clone();
+        s0.frame = Some(FrameState::new(m.frame.as_ref().unwrap(), &s0.node_x, Vec3::zeros(), Vec3::zeros()));
+        s0
+    });
+    let out = run(&m, &mut s, &opts(4e-3)).expect("runs");
+    let p1 = momentum(&m, &s);
+    let scale = (0..m.node_count()).map(|i| m.node_mass[i] * 3.0).sum::<f64>();
+    assert!((p1 - p0).norm() < 1e-9 * scale, "momentum {p0:?} -> {p1:?}");
+    let fs = s.frame.as_ref().unwrap();
+    assert!(fs.com_v.norm() > 1e-4, "the string must move the frame");
+    assert!(fs.mode_q.iter().any(|q| q.abs() > 0.0), "the string must excite the modes");
+    // the fixed-end string alone shows 1.0 % (half-step kinetic energy of a coarse plucked string)
+    assert!(out.energy_error < 0.0105, "energy error {}", out.energy_error);
+    let e = s.energy;
+    assert!(e.frame_kinetic > 0.0 && e.frame_elastic > 0.0 && e.frame_dissipated == 0.0);
+}
+
+#[test]
+fn clamped_frame_without_modes_is_a_fixed_mount() {
+    let fixed = model(None, true);
+    let clamped = model(Some(frame_input(FrameMount::Clamped, 0)), false);
+    let (mut a, mut b) = (plucked(&fixed), plucked(&clamped));
+    run(&fixed, &mut a, &opts(2e-3)).expect("runs");
+    run(&clamped, &mut b, &opts(2e-3)).expect("runs");
+    assert_eq!(a.node_x, b.node_x);
+    assert_eq!(a.step, b.step);
+}
+
+#[test]
+fn free_mode_rings_at_its_frequency_and_damping_dissipates() {
+    let mut input = frame_input(FrameMount::Clamped, 1);
+    input.mode_damping = vec![0.02];
+    let m = model(Some(input), false);
+    let mut s = State::new(&m);
+    let mut fs = FrameState::new(m.frame.as_ref().unwrap(), &s.node_x, Vec3::zeros(), Vec3::zeros());
+    fs.mode_q[0] = 1e-5;
+    s.frame = Some(fs);
+    let out = run(&m, &mut s, &opts(0.02)).expect("runs");
+    let q: Vec<f64> = out.history.frame_q.iter().map(|q| q[0]).collect();
+    let t = &out.history.time;
+    let ups: Vec<f64> = (1..q.len()).filter(|&k| q[k - 1] < 0.0 && q[k] >= 0.0).map(|k| t[k]).collect();
+    let period = (ups[ups.len() - 1] - ups[0]) / (ups.len() - 1) as f64;
+    let f = 1.0 / period;
+    // the string adds a little stiffness; the damped frequency is 0.02 % low
+    assert!((f / 150.0 - 1.0).abs() < 0.01, "rings at {f} Hz");
+    assert!(s.energy.frame_dissipated > 0.0);
+    assert!(out.energy_error < 0.01, "energy error {}", out.energy_error);
+}
+
+#[test]
+fn hand_grip_takes_energy_and_holds_the_frame() {
+    let mut input = frame_input(FrameMount::Hand, 2);
+    input.grip = Some(Grip {
+        grip_x: vec![Vec3::new(0.0, -0.25, 0.0), Vec3::new(0.0, -0.2, 0.0)],
+        grip_shape: vec![vec![Vec3::new(0.0, 0.0, 0.5); 2], vec![Vec3::new(0.0, 0.0, -0.3); 2]],
+        grip_stiffness: 2e4,
+        grip_damping: 5.0,
+        grip_torque: 0.5,
+    });
+    let m = model(Some(input), false);
+    let mut s = plucked(&m);
+    let out = run(&m, &mut s, &opts(4e-3)).expect("runs");
+    assert!(s.energy.frame_dissipated > 0.0);
+    assert!(out.energy_error < 0.0105, "energy error {}", out.energy_error);
+}
+
+#[test]
+fn bad_frame_input_names_the_field() {
+    let mut f = frame_input(FrameMount::Free, 1);
+    f.mode_frequency[0] = -3.0;
+    let (x, cables) = string_input();
+    let e = Model::new(ModelInput { node_x: x.clone(), cables: Some(cables.clone()), frame: Some(f), ..Default::default() }).unwrap_err();
+    assert!(e.0.contains("mode_frequency[0]") && e.0.contains("Hz"), "{}", e.0);
+    let f = frame_input(FrameMount::Free, 0);
+    let e = Model::new(ModelInput { node_x: x, cables: Some(cables), fixed_nodes: vec![0], frame: Some(f), ..Default::default() }).unwrap_err();
+    assert!(e.0.contains("node 0"), "{}", e.0);
+}
+
