@@ -147,11 +147,18 @@ RACKET_KEYS = SUMMARY_KEYS + ("rebound_sidespin", "horizontal_cor", "normal_cor"
                               "string_tension_peak_n")
 
 
+FRAME_KEYS = ("racket_com_velocity", "racket_angular_velocity", "frame_deflection_mm", "frame_deflection_max_mm",
+              "handle_vibration", "modal_participation", "estimate")
+
+
 def _racket_spec(a) -> dict:
     from tennis.spec.strings import tension_newtons
 
     d = {"kind": "racket", "mount": a.mount, "speed": a.speed, "angle": a.angle, "spin": a.spin, "at": a.at,
-         "string": a.string, "pattern": a.pattern, "mesh": a.mesh}
+         "string": a.string, "pattern": a.pattern, "mesh": a.mesh, "racket": a.racket, "modes": a.modes,
+         "hand_torque": a.hand_torque}
+    if a.frame_modulus is not None:
+        d["frame_youngs_modulus"] = a.frame_modulus
     if a.tension is not None:
         d["tension"] = tension_newtons(a.tension)
     return d
@@ -165,6 +172,12 @@ def cmd_racket(a) -> int:
     s = r.summary
     out = {k: s[k] for k in RACKET_KEYS}
     out["inbound"] = s["inbound"]
+    for k in FRAME_KEYS:
+        if k in s:
+            out[k] = s[k]
+    out["steps"] = s["steps"]
+    out["wall_time_s"] = s["wall_time_s"]
+    out["threads"] = s["threads"]
     out["pass_seconds"] = s["pass_seconds"]
     if a.json:
         print(json.dumps(out, indent=2))
@@ -219,8 +232,14 @@ def build_parser() -> argparse.ArgumentParser:
         q.add_argument("--string", default="nylon-1.32", help=f"string preset: {', '.join(STRING_PRESETS)}")
         q.add_argument("--pattern", default="16x19", help=f"mains x crosses: {', '.join(PATTERNS)}")
 
-    q = sub.add_parser("racket", help="ball on a head-clamped racket or a string-bed on fixed ends (racket frame)")
-    q.add_argument("--mount", default="head-clamped", help="head-clamped (rigid frame, 289 N) or stringbed (fixed ends, 150 N)")
+    q = sub.add_parser("racket", help="ball on a racket: free, hand-held, handle- or head-clamped, or a string-bed on fixed ends")
+    q.add_argument("--mount", default="head-clamped",
+                   help="head-clamped (rigid frame, 289 N), stringbed (fixed ends, 150 N), free (suspended racket: "
+                        "rigid body + modes), handle-clamped, hand (grip springs and dampers)")
+    q.add_argument("--racket", default="itf-carbon", help="racket preset or TOML file (free, handle-clamped, hand mounts)")
+    q.add_argument("--frame-modulus", type=float, default=None, help="apparent frame Young's modulus [Pa], e.g. 7e10")
+    q.add_argument("--modes", type=int, default=8, help="elastic frame modes kept, 0..30")
+    q.add_argument("--hand-torque", type=float, default=0.0, help="resistive wrist torque [N m] (hand mount), 0..50")
     q.add_argument("--speed", type=float, default=30.0, help="inbound speed [m/s] (0, 80]")
     q.add_argument("--angle", type=float, default=0.0, help="inbound angle from the bed normal [deg] [0, 85)")
     q.add_argument("--spin", type=float, default=0.0, help="inbound spin [rad/s], + = topspin, backspin B is -B")

@@ -10,11 +10,14 @@ import time
 import numpy as np
 
 from tennis import _core
+from tennis.analytic.rigid_racket import estimate
 from tennis.build.ball import build_ball, compile_ball
+from tennis.build.frame import FrameBuild, build_frame
 from tennis.build.stringbed import STRING_PENALTY_SCALE, StringBed, build_stringbed
+from tennis.results.frame import frame_summary
 from tennis.results.racket import racket_summary
 from tennis.results.result import Result
-from tennis.spec.racket_shot import RacketShot
+from tennis.spec.racket_shot import FRAME_MOUNTS, RacketShot
 from tennis.spec.shot import spec_to_dict
 
 #: gap between the ball and the highest string when the run starts [m]
@@ -22,6 +25,9 @@ LAUNCH_GAP = 2e-4
 BALL_STRING_PENALTY_SCALE = 0.1
 #: contact points per cable element against the ball's faces (see contact/ball_string.rs)
 POINTS_PER_ELEMENT = 4
+#: ball-on-bed COR with the racket held [-], for the rigid-body ``estimate`` beside a moving-frame answer
+#: (the head-clamped normal COR of this model near 20-30 m/s)
+ESTIMATE_BALL_COR = 0.78
 
 
 def travel_direction(angle_deg: float) -> np.ndarray:
@@ -42,20 +48,31 @@ def outer_faces(mesh) -> np.ndarray:
     return np.ascontiguousarray(mesh.hex_nodes[top][:, 4:8]).astype(np.uint32)
 
 
-def compile_racket(spec: RacketShot, bed: StringBed) -> tuple[_core.Model, object, int]:
-    """(model of ball + strings, ball mesh, ball node count)."""
+def frame_of(spec: RacketShot, bed: StringBed, n_ball: int) -> FrameBuild | None:
+    """The moving frame of a frame mount (None for head-clamped and stringbed): it drives the string ends."""
+    if spec.mount not in FRAME_MOUNTS:
+        return None
+    ends = bed.mesh.fixed_nodes
+    return build_frame(spec.racket_spec, spec.mount, bed.mesh, bed.node_x[ends], ends + n_ball, modes=spec.modes,
+                       hand_stiffness=spec.hand_stiffness, hand_damping=spec.hand_damping, hand_torque=spec.hand_torque)
+
+
+def compile_racket(spec: RacketShot, bed: StringBed) -> tuple[_core.Model, object, int, FrameBuild | None]:
+    """(model of ball + strings (+ frame), ball mesh, ball node count, frame or None)."""
     _, mesh, inputs = compile_ball(spec.ball)
     n_ball = len(mesh.node_x)
+    frame = frame_of(spec, bed, n_ball)
+    fixed = None if frame is not None else (bed.mesh.fixed_nodes + n_ball).astype(np.uint32)
     model = _core.Model(
         node_x=np.vstack([inputs["node_x"], bed.mesh.node_x]), hex_nodes=inputs["hex_nodes"],
         hex_part=inputs["hex_part"], parts=inputs["parts"], gas=inputs["gas"],
-        cables=bed.strings_input(node_offset=n_ball), fixed_nodes=(bed.mesh.fixed_nodes + n_ball).astype(np.uint32),
+        cables=bed.strings_input(node_offset=n_ball), fixed_nodes=fixed, frame=None if frame is None else frame.core,
         string_contact={"friction": spec.string_friction, "penalty_scale": STRING_PENALTY_SCALE},
         ball_string={"ball_nodes": mesh.outer_nodes, "ball_faces": outer_faces(mesh),
                      "friction": spec.ball_string_friction, "penalty_scale": BALL_STRING_PENALTY_SCALE,
                      "points_per_element": POINTS_PER_ELEMENT},
     )
-    return model, mesh, n_ball
+    return model, mesh, n_ball, frame
 
 
 def launch(ball_x: np.ndarray, ball_mass: np.ndarray, bed: StringBed, spec: RacketShot) -> tuple[np.ndarray, np.ndarray]:
@@ -77,12 +94,18 @@ def run_racket(spec: RacketShot, *, threads: int = 0, end_time: float = 0.02, us
     started = time.perf_counter()
     ball = build_ball(spec.ball, threads=threads, use_cache=use_cache)
     bed = build_stringbed(spec.stringbed, threads=threads, use_cache=use_cache)
-    model, mesh, n_ball = compile_racket(spec, bed)
+    model, mesh, n_ball, frame = compile_racket(spec, bed)
     bx, bv = launch(ball.node_x, model.node_mass[:n_ball], bed, spec)
     x = np.vstack([bx, bed.node_x])
     v = np.vstack([bv, np.zeros_like(bed.node_x)])
     h = model.run(x, v, end_time=end_time, threads=threads)
     summary = racket_summary(h, spec)
+    if frame is not None:
+        summary.update(frame_summary(h, frame, spec.at))
+        v_normal = spec.speed * math.cos(math.radians(spec.angle))
+        summary["estimate"] = estimate(frame.racket, spec.at, inbound_speed=v_normal, ball_cor=ESTIMATE_BALL_COR,
+                                       ball_mass=float(model.node_mass[:n_ball].sum()))
+        summary["estimate"]["note"] = "normal rebound speed [m/s] of a rigid free racket; ball_cor assumed"
     summary.update({
         "energy_error": float(h["energy_error"]),
         "hourglass_ratio": float(h["hourglass_ratio"]),
@@ -97,12 +120,14 @@ def run_racket(spec: RacketShot, *, threads: int = 0, end_time: float = 0.02, us
         "settled_tension_error": bed.tension_error,
         "broad_phase_builds": int(h["broad_phase_builds"]),
         "inbound": {"speed": spec.speed, "angle_deg": spec.angle, "spin": spec.spin, "at": list(spec.at),
-                    "mount": spec.mount, "tension_n": spec.stringbed.tension},
+                    "mount": spec.mount, "tension_n": spec.stringbed.tension,
+                    **({"racket": spec.racket, "frame_youngs_modulus": spec.racket_spec.youngs_modulus}
+                       if frame is not None else {})},
     })
     keys = ("time", "normal_force", "tangential_force", "com_x", "com_v", "omega", "extent_normal", "contact_nodes",
-            "gas_pressure", "gas_volume", "dt", "energy", "bed_deflection", "string_tension_change", "frame_force")
+            "gas_pressure", "gas_volume", "dt", "energy", "bed_deflection", "string_tension_change", "frame_force", "frame_com_x", "frame_com_v", "frame_omega", "frame_q")
     history = {k: h[k] for k in keys}
     # the in-plane force along the ball's travel (-x): negative while it brakes the ball
     history["tangential_force_along_travel"] = -h["tangential_force"][:, 0]
     return Result(summary=summary, history=history, spec=spec_to_dict(spec), snapshot_x=h["snapshot_x"], mesh=mesh,
-                  extra={"stringbed": bed, "n_ball": n_ball, "final_x": h["final_x"]})
+                  extra={"stringbed": bed, "n_ball": n_ball, "final_x": h["final_x"], "frame": frame})

@@ -2,7 +2,7 @@
 //! with the GIL released, numpy arrays out. No physics lives here.
 
 use numpy::ndarray::{Array1, Array2};
-use numpy::{IntoPyArray, PyReadonlyArray1, PyReadonlyArray2};
+use numpy::{IntoPyArray, PyReadonlyArray1, PyReadonlyArray2, PyReadonlyArray3};
 use pyo3::create_exception;
 use pyo3::exceptions::{PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
@@ -12,12 +12,13 @@ use fe_core::contact::ball_string::BallStringInput;
 use fe_core::contact::plane::PlaneInput;
 use fe_core::contact::string_string::StringContactInput;
 use fe_core::element::cable::{cable_kernel, CableInput, StringFamily, StringInput};
+use fe_core::frame::{FrameInput, FrameMount, FrameState, Grip};
 use fe_core::gas::GasInput;
 use fe_core::material::{Foam, Material, Ogden, Prony};
 use fe_core::mesh::sphere::sphere_shell;
 use fe_core::model::{Model as CoreModel, ModelInput, Part};
 use fe_core::solver::{relax, run, RelaxOptions, RunOptions};
-use fe_core::{State, Vec3};
+use fe_core::{Mat3, State, Vec3};
 
 create_exception!(_core, SimulationError, PyRuntimeError, "A diverging simulation, with its diagnosis (time, part, element).");
 
@@ -133,6 +134,59 @@ fn node_load_from(d: &Bound<'_, PyDict>) -> PyResult<Vec<(u32, Vec3)>> {
     Ok(nodes.into_iter().zip(f).collect())
 }
 
+/// Mode translations from an array of shape (modes, points, 3) [kg^-1/2].
+fn shapes3(a: &PyReadonlyArray3<f64>, field: &str) -> PyResult<Vec<Vec<Vec3>>> {
+    let a = a.as_array();
+    if a.shape()[2] != 3 {
+        return Err(PyValueError::new_err(format!("frame {field} must have shape (modes, points, 3), got {:?}", a.shape())));
+    }
+    Ok((0..a.shape()[0]).map(|j| (0..a.shape()[1]).map(|k| Vec3::new(a[[j, k, 0]], a[[j, k, 1]], a[[j, k, 2]])).collect()).collect())
+}
+
+fn frame_from(d: &Bound<'_, PyDict>) -> PyResult<FrameInput> {
+    let mount: String = get(d, "mount")?;
+    let mount = match mount.as_str() {
+        "free" => FrameMount::Free,
+        "clamped" => FrameMount::Clamped,
+        "hand" => FrameMount::Hand,
+        other => return Err(PyValueError::new_err(format!("frame mount '{other}': allowed 'free', 'clamped' or 'hand'"))),
+    };
+    let com: [f64; 3] = get(d, "com")?;
+    let inertia: PyReadonlyArray2<f64> = get(d, "inertia")?;
+    let inertia = inertia.as_array();
+    if inertia.shape() != [3, 3] {
+        return Err(PyValueError::new_err(format!("frame inertia must have shape (3, 3) kg m^2, got {:?}", inertia.shape())));
+    }
+    let nodes: PyReadonlyArray1<u32> = get(d, "frame_nodes")?;
+    let node_shape: PyReadonlyArray3<f64> = get(d, "node_shape")?;
+    let grip = match d.get_item("grip")? {
+        Some(g) if !g.is_none() => {
+            let g = g.cast::<PyDict>()?;
+            let x: PyReadonlyArray2<f64> = get(g, "grip_x")?;
+            let shape: PyReadonlyArray3<f64> = get(g, "grip_shape")?;
+            Some(Grip {
+                grip_x: vec3s(&x, "frame grip_x")?,
+                grip_shape: shapes3(&shape, "grip_shape")?,
+                grip_stiffness: get(g, "grip_stiffness")?,
+                grip_damping: get(g, "grip_damping")?,
+                grip_torque: get_or(g, "grip_torque", 0.0)?,
+            })
+        }
+        _ => None,
+    };
+    Ok(FrameInput {
+        mount,
+        mass: get(d, "mass")?,
+        com: Vec3::from(com),
+        inertia: Mat3::from_fn(|i, j| inertia[[i, j]]),
+        frame_nodes: nodes.as_array().to_vec(),
+        node_shape: shapes3(&node_shape, "node_shape")?,
+        mode_frequency: get(d, "mode_frequency")?,
+        mode_damping: get(d, "mode_damping")?,
+        grip,
+    })
+}
+
 /// The compiled model (immutable).
 #[pyclass(frozen, module = "tennis._core")]
 struct Model {
@@ -163,10 +217,14 @@ impl Model {
     /// fixed_nodes: (k,) uint32 nodes held in place; node_load: dict(nodes (k,) uint32,
     /// forces (k, 3) [N]); string_contact: dict(friction [-], penalty_scale [-]);
     /// ball_string: dict(ball_nodes (s,), ball_faces (f, 4), friction [-], penalty_scale [-],
-    /// points_per_element).
+    /// points_per_element); frame: dict(mount "free"|"clamped"|"hand", mass [kg], com (3,) [m],
+    /// inertia (3, 3) [kg m^2] about the com, frame_nodes (k,) uint32 driven string ends,
+    /// node_shape (modes, k, 3) mass-normalised translations [kg^-1/2], mode_frequency (modes,) [Hz],
+    /// mode_damping (modes,) [-], grip: None or dict(grip_x (g, 3) [m], grip_shape (modes, g, 3)
+    /// [kg^-1/2], grip_stiffness [N/m], grip_damping [N s/m], grip_torque [N m])).
     #[new]
     #[pyo3(signature = (*, node_x, hex_nodes, hex_part, parts, gas=None, plane=None, cables=None, fixed_nodes=None,
-                        node_load=None, string_contact=None, ball_string=None))]
+                        node_load=None, string_contact=None, ball_string=None, frame=None))]
     #[allow(clippy::too_many_arguments)]
     fn new(
         node_x: PyReadonlyArray2<f64>,
@@ -180,6 +238,7 @@ impl Model {
         node_load: Option<&Bound<'_, PyDict>>,
         string_contact: Option<&Bound<'_, PyDict>>,
         ball_string: Option<&Bound<'_, PyDict>>,
+        frame: Option<&Bound<'_, PyDict>>,
     ) -> PyResult<Self> {
         let hn = hex_nodes.as_array();
         if hn.ncols() != 8 {
@@ -232,6 +291,7 @@ impl Model {
                 None => None,
             },
             ball_string: ball_string.map(ball_string_from).transpose()?,
+            frame: frame.map(frame_from).transpose()?,
         };
         CoreModel::new(input).map(|inner| Self { inner }).map_err(|e| PyValueError::new_err(e.0))
     }
@@ -379,9 +439,11 @@ impl Model {
     }
 
     /// Run an impact from relaxed positions `node_x` [m] (n, 3) with velocities
-    /// `node_v` [m/s] (n, 3). Returns a dict of histories and run figures.
+    /// `node_v` [m/s] (n, 3). Returns a dict of histories and run figures. frame_v [m/s] and
+    /// frame_omega [rad/s], shape (3,): the frame's starting rigid motion (at rest by default);
+    /// the frame nodes' velocities follow from it.
     #[pyo3(signature = (node_x, node_v, *, end_time=0.02, output_interval=1e-5, dt_scale=0.9, viscoelastic=true,
-                        energy_growth_limit=0.05, separation_time=2e-4, threads=0))]
+                        energy_growth_limit=0.05, separation_time=2e-4, threads=0, frame_v=None, frame_omega=None))]
     #[allow(clippy::too_many_arguments)]
     fn run<'py>(
         &self,
@@ -395,6 +457,8 @@ impl Model {
         energy_growth_limit: f64,
         separation_time: f64,
         threads: usize,
+        frame_v: Option<[f64; 3]>,
+        frame_omega: Option<[f64; 3]>,
     ) -> PyResult<Bound<'py, PyDict>> {
         let model = &self.inner;
         let x = vec3s(&node_x, "node_x")?;
@@ -413,6 +477,11 @@ impl Model {
                 pool.install(|| {
                     let mut s = State::relaxed_at(model, x);
                     s.node_v = v;
+                    if let Some(f) = &model.frame {
+                        let fv = Vec3::from(frame_v.unwrap_or_default());
+                        let fw = Vec3::from(frame_omega.unwrap_or_default());
+                        s.frame = Some(FrameState::new(f, &s.node_x, fv, fw));
+                    }
                     run(model, &mut s, &opts).map(|o| (s, o))
                 })
             })
@@ -444,6 +513,9 @@ impl Model {
         energy.set_item("contact", col(&|i| e[i].contact).into_pyarray(py))?;
         energy.set_item("friction", col(&|i| e[i].friction).into_pyarray(py))?;
         energy.set_item("external", col(&|i| e[i].external).into_pyarray(py))?;
+        energy.set_item("frame_kinetic", col(&|i| e[i].frame_kinetic).into_pyarray(py))?;
+        energy.set_item("frame_elastic", col(&|i| e[i].frame_elastic).into_pyarray(py))?;
+        energy.set_item("frame_dissipated", col(&|i| e[i].frame_dissipated).into_pyarray(py))?;
         energy.set_item("total", col(&|i| e[i].total()).into_pyarray(py))?;
         d.set_item("energy", energy)?;
         d.set_item("snapshot_x", to_array2(&out.snapshot_max_deformation).into_pyarray(py))?;
@@ -466,6 +538,17 @@ impl Model {
         d.set_item("string_tension_peak_change", Array1::from(out.string_tension_peak_change.clone()).into_pyarray(py))?;
         d.set_item("broad_phase_builds", out.broad_phase_builds)?;
         d.set_item("broad_phase_regrowths", out.broad_phase_regrowths)?;
+        d.set_item("frame_com_x", to_array2(&h.frame_com_x).into_pyarray(py))?;
+        d.set_item("frame_com_v", to_array2(&h.frame_com_v).into_pyarray(py))?;
+        d.set_item("frame_omega", to_array2(&h.frame_omega).into_pyarray(py))?;
+        let modes = model.frame.as_ref().map_or(0, |f| f.mode_count());
+        d.set_item("frame_q", Array2::from_shape_fn((h.len(), modes), |(i, j)| h.frame_q[i][j]).into_pyarray(py))?;
+        if let Some(fs) = &state.frame {
+            d.set_item("frame_final_com_v", Array1::from(fs.com_v.as_slice().to_vec()).into_pyarray(py))?;
+            d.set_item("frame_final_omega", Array1::from(fs.omega.as_slice().to_vec()).into_pyarray(py))?;
+            d.set_item("frame_final_q", Array1::from(fs.mode_q.clone()).into_pyarray(py))?;
+            d.set_item("frame_final_qd", Array1::from(fs.mode_qd.clone()).into_pyarray(py))?;
+        }
         d.set_item("threads", pool.current_num_threads())?;
         Ok(d)
     }

@@ -20,7 +20,9 @@ from tennis.presets.strings import BALL_STRING_FRICTION, MOUNT_TENSION, STRING_S
 from tennis.spec.ball import BallSpec
 from tennis.spec.strings import StringBedSpec
 
-MOUNTS = ("head-clamped", "stringbed")
+MOUNTS = ("head-clamped", "stringbed", "free", "handle-clamped", "hand")
+#: mounts whose frame moves or bends (rigid body + modes from the racket spec)
+FRAME_MOUNTS = ("free", "handle-clamped", "hand")
 _BED_FIELDS = ("string", "pattern", "main_x", "cross_y", "element_length")
 
 
@@ -28,7 +30,13 @@ _BED_FIELDS = ("string", "pattern", "main_x", "cross_y", "element_length")
 class RacketShot:
     """A ball hitting a string-bed held on a fixed mount or a clamped rigid frame.
 
-    mount: "head-clamped" | "stringbed"; speed: inbound [m/s], (0, 80]; angle: from
+    mount: "head-clamped" (rigid frame) | "stringbed" (fixed ends) | "free" (freely
+    suspended racket: rigid body + elastic modes) | "handle-clamped" (handle held, clamped
+    modes) | "hand" (grip springs and dampers on the handle); racket: preset name or TOML
+    path of the frame (frame mounts); frame_youngs_modulus: overrides the racket's apparent
+    modulus [Pa], 1e9..3e11 (None = the racket's); modes: elastic modes kept, 0..30;
+    hand_stiffness [N/m] 0..1e6, hand_damping [N s/m] 0..1e3, hand_torque: resistive
+    wrist torque [N m] 0..50 (hand mount); speed: inbound [m/s], (0, 80]; angle: from
     the bed normal [deg], [0, 85); spin: [rad/s], |spin| <= 1500, + = topspin; at:
     impact point (x, y) [m] inside the bed; tension: per string [N], 50..450 (None =
     the mount's default: 289 N head-clamped, 150 N stringbed); string, pattern,
@@ -37,6 +45,12 @@ class RacketShot:
     """
 
     mount: str = "head-clamped"
+    racket: str = "itf-carbon"
+    frame_youngs_modulus: float | None = None
+    modes: int = 8
+    hand_stiffness: float = 3.0e4
+    hand_damping: float = 30.0
+    hand_torque: float = 0.0
     speed: float = 30.0
     angle: float = 0.0
     spin: float = 0.0
@@ -60,6 +74,15 @@ class RacketShot:
         object.__setattr__(self, "spin", check_range("spin", self.spin, -1500.0, 1500.0, "rad/s"))
         object.__setattr__(self, "ball_string_friction",
                            check_range("ball_string_friction", self.ball_string_friction, 0.0, 2.0, "(dimensionless)"))
+        if self.frame_youngs_modulus is not None:
+            object.__setattr__(self, "frame_youngs_modulus",
+                               check_range("frame_youngs_modulus", self.frame_youngs_modulus, 1e9, 3e11, "Pa"))
+        if not isinstance(self.modes, int) or not 0 <= self.modes <= 30:
+            raise SpecError(f"modes = {self.modes!r}: allowed integer 0..30 (elastic frame modes)")
+        for name, hi, unit in (("hand_stiffness", 1e6, "N/m"), ("hand_damping", 1e3, "N s/m"), ("hand_torque", 50.0, "N m")):
+            object.__setattr__(self, name, check_range(name, getattr(self, name), 0.0, hi, unit))
+        if self.mount in FRAME_MOUNTS:
+            self.racket_spec  # validates the racket name or file
         at = parse_point(self.at)
         object.__setattr__(self, "at", at)
         bed = self.stringbed  # validates the bed fields
@@ -68,8 +91,16 @@ class RacketShot:
         outline_check(bed, *at)
 
     @property
+    def racket_spec(self):
+        """The RacketSpec of the frame, with frame_youngs_modulus applied."""
+        from tennis.spec.racket import load_racket
+
+        r = load_racket(self.racket)
+        return r if self.frame_youngs_modulus is None else r.replace(youngs_modulus=self.frame_youngs_modulus)
+
+    @property
     def stringbed(self) -> StringBedSpec:
-        tension = MOUNT_TENSION[self.mount] if self.tension is None else self.tension
+        tension = MOUNT_TENSION.get(self.mount, MOUNT_TENSION["head-clamped"]) if self.tension is None else self.tension
         return StringBedSpec(tension=tension, string_friction=self.string_friction,
                              **{k: getattr(self, k) for k in _BED_FIELDS})
 

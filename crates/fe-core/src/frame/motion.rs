@@ -32,6 +32,12 @@ pub struct FrameState {
     pub grip_anchor: Vec<Vec3>,
     /// Energy dissipated by modal damping, grip dampers and the grip torque [J].
     pub dissipated: f64,
+    /// Loads of the string prestress at the start, which the frame carries in its
+    /// (unmodelled) prestressed shape: they are taken off every later load, so the frame
+    /// starts in equilibrium with the tensioned strings.
+    pub prestress: Option<FrameLoads>,
+    /// Work of the taken-off prestress loads on the frame [J] (counted as external work).
+    pub prestress_work: f64,
 }
 
 /// The loads on the frame at one instant.
@@ -62,6 +68,8 @@ impl FrameState {
             grip_r: grip_x.iter().map(|x| x - frame.com).collect(),
             grip_anchor: grip_x,
             dissipated: 0.0,
+            prestress: None,
+            prestress_work: 0.0,
         }
     }
 
@@ -130,7 +138,31 @@ impl FrameState {
             }
             out.torque += self.grip_torque(grip.grip_torque);
         }
+        if let Some(p) = &self.prestress {
+            out.force -= p.force;
+            out.torque -= p.torque;
+            for (q, q0) in out.modal.iter_mut().zip(&p.modal) {
+                *q -= q0;
+            }
+        }
         out
+    }
+
+    /// Take the loads of `node_force(i)` [N] now as the prestress the frame carries (see `prestress`).
+    pub fn hold_prestress(&mut self, frame: &Frame, node_force: impl Fn(usize) -> Vec3) {
+        self.prestress = None;
+        let mut p = self.loads(frame, node_force);
+        if let Some(grip) = &frame.grip {
+            // the grip's own loads are not prestress: take them back out
+            for g in 0..grip.grip_x.len() {
+                let (x, v) = self.grip_point(frame, g);
+                let f = -(x - self.grip_anchor[g]) * grip.grip_stiffness - v * grip.grip_damping;
+                p.force -= f;
+                p.torque -= (x - self.com_x).cross(&f);
+            }
+            p.torque -= self.grip_torque(grip.grip_torque);
+        }
+        self.prestress = Some(p);
     }
 
     /// Resistive wrist torque [N m]: −T ω/|ω|, linear below GRIP_TORQUE_OMEGA.
@@ -143,6 +175,8 @@ impl FrameState {
     pub fn advance(&mut self, frame: &Frame, loads: &FrameLoads, h: f64, dt: f64) {
         let grip_before: Vec<(Vec3, Vec3)> = frame.grip.as_ref().map_or(vec![], |g| (0..g.grip_x.len()).map(|i| self.grip_point(frame, i)).collect());
         let grip_torque = frame.grip.as_ref().map_or(Vec3::zeros(), |g| self.grip_torque(g.grip_torque));
+        let q_before = self.mode_q.clone();
+        let c_before = self.com_x;
         if frame.rigid_moves() {
             self.com_v += loads.force * (h / frame.mass);
             self.com_x += self.com_v * dt;
@@ -159,6 +193,15 @@ impl FrameState {
             self.mode_q[j] += self.mode_qd[j] * dt;
             // work of the damping force over the displacement just taken
             self.dissipated += damping * self.mode_qd[j] * dt;
+        }
+        if let Some(p) = &self.prestress {
+            // the taken-off loads act as constant external loads −p on the frame
+            let mut w = -p.force.dot(&(self.com_x - c_before));
+            if frame.rigid_moves() {
+                w -= p.torque.dot(&(self.omega * dt));
+            }
+            w -= p.modal.iter().zip(self.mode_q.iter().zip(&q_before)).map(|(q0, (a, b))| q0 * (a - b)).sum::<f64>();
+            self.prestress_work += w;
         }
         if let Some(grip) = &frame.grip {
             for (g, (x_old, v_old)) in grip_before.iter().enumerate() {

@@ -127,12 +127,12 @@ fn friction_dissipated(state: &State) -> f64 {
 fn update_energy(model: &Model, state: &mut State, t: &PassTotals, acc: &Accounts, dt: f64) {
     let dissipated = friction_dissipated(state);
     let external = load_work(model, &state.node_x, &acc.x_start);
-    let (frame_kinetic, frame_elastic, frame_dissipated) = match (&model.frame, &state.frame) {
+    let (frame_kinetic, frame_elastic, frame_dissipated, prestress_work) = match (&model.frame, &state.frame) {
         (Some(f), Some(s)) => {
             let (k, el) = s.energy(f);
-            (k, el, s.dissipated)
+            (k, el, s.dissipated, s.prestress_work)
         }
-        _ => (0.0, 0.0, 0.0),
+        _ => (0.0, 0.0, 0.0, 0.0),
     };
     let e = &mut state.energy;
     // held and frame-driven nodes carry no kinetic energy of their own: the frame's
@@ -154,7 +154,7 @@ fn update_energy(model: &Model, state: &mut State, t: &PassTotals, acc: &Account
     // their work is counted where it goes instead of showing as an energy error
     e.friction = dissipated + t.stick_energy() - acc.friction_start;
     e.contact = -acc.work_contact - e.friction;
-    e.external = external;
+    e.external = external + prestress_work;
 }
 
 /// Advance `state` through an impact. The state must already be prestressed
@@ -190,6 +190,12 @@ pub fn run(model: &Model, state: &mut State, opts: &RunOptions) -> Result<RunOut
     }
     if model.plane.is_some() || model.ball_string.is_some() {
         totals = evaluate(model, state, &mut buffers, &mut forces, &dx, solid0).expect("same state as above");
+    }
+    if let (Some(frame), Some(fs)) = (&model.frame, state.frame.as_mut()) {
+        // the ball has not touched yet: what the strings pull with now is their prestress
+        if fs.prestress.is_none() {
+            fs.hold_prestress(frame, |i| forces.total(i));
+        }
     }
     let mut acc = Accounts {
         work_solid: 0.0,
