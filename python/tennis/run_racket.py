@@ -14,7 +14,7 @@ from tennis.analytic.rigid_racket import estimate
 from tennis.build.ball import build_ball, compile_ball
 from tennis.build.frame import FrameBuild, build_frame
 from tennis.build.stringbed import STRING_PENALTY_SCALE, StringBed, build_stringbed
-from tennis.results.frame import frame_summary
+from tennis.results.frame import VIBRATION_TAIL, frame_summary
 from tennis.results.racket import racket_summary
 from tennis.results.result import Result
 from tennis.spec.racket_shot import FRAME_MOUNTS, RacketShot
@@ -53,7 +53,8 @@ def frame_of(spec: RacketShot, bed: StringBed, n_ball: int) -> FrameBuild | None
     if spec.mount not in FRAME_MOUNTS:
         return None
     ends = bed.mesh.fixed_nodes
-    return build_frame(spec.racket_spec, spec.mount, bed.mesh, bed.node_x[ends], ends + n_ball, modes=spec.modes,
+    racket = spec.racket_spec.replace(string_tension=spec.stringbed.tension)
+    return build_frame(racket, spec.mount, bed.mesh, bed.node_x[ends], ends + n_ball, modes=spec.modes,
                        hand_stiffness=spec.hand_stiffness, hand_damping=spec.hand_damping, hand_torque=spec.hand_torque)
 
 
@@ -89,8 +90,29 @@ def launch(ball_x: np.ndarray, ball_mass: np.ndarray, bed: StringBed, spec: Rack
     return x + start, spec.speed * direction + np.cross(omega, x)
 
 
-def run_racket(spec: RacketShot, *, threads: int = 0, end_time: float = 0.02, use_cache: bool = True) -> Result:
-    """Simulate ``spec``; raises tennis.SimulationError with a diagnosis if the run diverges."""
+def run_tail(spec: RacketShot, bed: StringBed, frame: FrameBuild, h: dict, n_ball: int, *, threads: int = 0,
+             tail_time: float = VIBRATION_TAIL) -> dict:
+    """Run the strung frame on alone from the end of the impact run ``h`` (the ball has left) for
+    ``tail_time`` [s]: the handle's free vibration. Returns the run's dict."""
+    from tennis.build.stringbed import cables_input
+
+    ends = bed.mesh.fixed_nodes
+    core = dict(frame.core, frame_nodes=ends.astype(np.uint32))
+    model = _core.Model(
+        node_x=bed.node_x, hex_nodes=np.zeros((0, 8), dtype=np.uint32), hex_part=np.zeros(0, dtype=np.uint32), parts=[],
+        cables=cables_input(bed.spec, bed.mesh, bed.rest_length),
+        string_contact={"friction": spec.string_friction, "penalty_scale": STRING_PENALTY_SCALE}, frame=core)
+    x = np.array(h["final_x"][n_ball:])
+    x[ends] = bed.node_x[ends]  # the frame nodes' start positions: their body offsets
+    v = np.array(h["final_v"][n_ball:])
+    return model.run(x, v, end_time=tail_time, separation_time=0.0, threads=threads, frame_state=h["frame_state"],
+                     energy_growth_limit=0.05)
+
+
+def run_racket(spec: RacketShot, *, threads: int = 0, end_time: float = 0.02, use_cache: bool = True,
+               tail_time: float = VIBRATION_TAIL) -> Result:
+    """Simulate ``spec``; raises tennis.SimulationError with a diagnosis if the run diverges. Frame mounts
+    then run the strung frame on alone for ``tail_time`` [s] (0: no tail) for the handle vibration."""
     started = time.perf_counter()
     ball = build_ball(spec.ball, threads=threads, use_cache=use_cache)
     bed = build_stringbed(spec.stringbed, threads=threads, use_cache=use_cache)
@@ -100,8 +122,13 @@ def run_racket(spec: RacketShot, *, threads: int = 0, end_time: float = 0.02, us
     v = np.vstack([bv, np.zeros_like(bed.node_x)])
     h = model.run(x, v, end_time=end_time, threads=threads)
     summary = racket_summary(h, spec)
+    tail = None
     if frame is not None:
-        summary.update(frame_summary(h, frame, spec.at))
+        tail = run_tail(spec, bed, frame, h, n_ball, threads=threads) if tail_time > 0 else None
+        summary.update(frame_summary(h, frame, spec.at, tail))
+        if tail is not None:
+            summary["tail_steps"] = int(tail["steps"])
+            summary["tail_wall_time_s"] = float(tail["wall_time"])
         v_normal = spec.speed * math.cos(math.radians(spec.angle))
         summary["estimate"] = estimate(frame.racket, spec.at, inbound_speed=v_normal, ball_cor=ESTIMATE_BALL_COR,
                                        ball_mass=float(model.node_mass[:n_ball].sum()))
@@ -130,4 +157,4 @@ def run_racket(spec: RacketShot, *, threads: int = 0, end_time: float = 0.02, us
     # the in-plane force along the ball's travel (-x): negative while it brakes the ball
     history["tangential_force_along_travel"] = -h["tangential_force"][:, 0]
     return Result(summary=summary, history=history, spec=spec_to_dict(spec), snapshot_x=h["snapshot_x"], mesh=mesh,
-                  extra={"stringbed": bed, "n_ball": n_ball, "final_x": h["final_x"], "frame": frame})
+                  extra={"stringbed": bed, "n_ball": n_ball, "final_x": h["final_x"], "frame": frame, "tail": tail})

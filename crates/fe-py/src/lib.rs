@@ -187,6 +187,54 @@ fn frame_from(d: &Bound<'_, PyDict>) -> PyResult<FrameInput> {
     })
 }
 
+fn vec_of(v: &Vec3) -> Vec<f64> {
+    v.as_slice().to_vec()
+}
+
+/// The frame's state as a dict of plain lists (SI: m, m/s, rad/s, kg^1/2 m, N, N m, J).
+fn frame_state_to<'py>(py: Python<'py>, fs: &FrameState) -> PyResult<Bound<'py, PyDict>> {
+    let d = PyDict::new(py);
+    d.set_item("com_x", vec_of(&fs.com_x))?;
+    d.set_item("com_v", vec_of(&fs.com_v))?;
+    d.set_item("rotation", (0..3).map(|i| (0..3).map(|j| fs.rotation[(i, j)]).collect::<Vec<f64>>()).collect::<Vec<_>>())?;
+    d.set_item("omega", vec_of(&fs.omega))?;
+    d.set_item("q", fs.mode_q.clone())?;
+    d.set_item("qd", fs.mode_qd.clone())?;
+    d.set_item("dissipated", fs.dissipated)?;
+    d.set_item("prestress_work", fs.prestress_work)?;
+    if let Some(p) = &fs.prestress {
+        d.set_item("prestress_force", vec_of(&p.force))?;
+        d.set_item("prestress_torque", vec_of(&p.torque))?;
+        d.set_item("prestress_modal", p.modal.clone())?;
+    }
+    Ok(d)
+}
+
+fn frame_state_from(d: &Bound<'_, PyDict>, frame: &fe_core::frame::Frame, node_x: &[Vec3]) -> PyResult<FrameState> {
+    let mut fs = FrameState::new(frame, node_x, Vec3::zeros(), Vec3::zeros());
+    let v3 = |key: &str| -> PyResult<Vec3> { get::<[f64; 3]>(d, key).map(Vec3::from) };
+    fs.com_x = v3("com_x")?;
+    fs.com_v = v3("com_v")?;
+    fs.omega = v3("omega")?;
+    let r: [[f64; 3]; 3] = get(d, "rotation")?;
+    fs.rotation = Mat3::from_fn(|i, j| r[i][j]);
+    fs.mode_q = get(d, "q")?;
+    fs.mode_qd = get(d, "qd")?;
+    if fs.mode_q.len() != frame.mode_count() || fs.mode_qd.len() != frame.mode_count() {
+        return Err(PyValueError::new_err(format!("frame_state q and qd need {} modes", frame.mode_count())));
+    }
+    fs.dissipated = get_or(d, "dissipated", 0.0)?;
+    fs.prestress_work = get_or(d, "prestress_work", 0.0)?;
+    if d.get_item("prestress_force")?.is_some() {
+        let modal: Vec<f64> = get(d, "prestress_modal")?;
+        if modal.len() != frame.mode_count() {
+            return Err(PyValueError::new_err(format!("frame_state prestress_modal needs {} modes", frame.mode_count())));
+        }
+        fs.prestress = Some(fe_core::frame::FrameLoads { force: v3("prestress_force")?, torque: v3("prestress_torque")?, modal });
+    }
+    Ok(fs)
+}
+
 /// The compiled model (immutable).
 #[pyclass(frozen, module = "tennis._core")]
 struct Model {
@@ -441,9 +489,12 @@ impl Model {
     /// Run an impact from relaxed positions `node_x` [m] (n, 3) with velocities
     /// `node_v` [m/s] (n, 3). Returns a dict of histories and run figures. frame_v [m/s] and
     /// frame_omega [rad/s], shape (3,): the frame's starting rigid motion (at rest by default);
-    /// the frame nodes' velocities follow from it.
+    /// the frame nodes' velocities follow from it. frame_state: the ``frame_state`` dict of an
+    /// earlier run, to go on from it (node_x must then hold the frame nodes at their positions at
+    /// the start of that run: their body offsets are taken from them).
     #[pyo3(signature = (node_x, node_v, *, end_time=0.02, output_interval=1e-5, dt_scale=0.9, viscoelastic=true,
-                        energy_growth_limit=0.05, separation_time=2e-4, threads=0, frame_v=None, frame_omega=None))]
+                        energy_growth_limit=0.05, separation_time=2e-4, threads=0, frame_v=None, frame_omega=None,
+                        frame_state=None))]
     #[allow(clippy::too_many_arguments)]
     fn run<'py>(
         &self,
@@ -459,6 +510,7 @@ impl Model {
         threads: usize,
         frame_v: Option<[f64; 3]>,
         frame_omega: Option<[f64; 3]>,
+        frame_state: Option<&Bound<'py, PyDict>>,
     ) -> PyResult<Bound<'py, PyDict>> {
         let model = &self.inner;
         let x = vec3s(&node_x, "node_x")?;
@@ -470,6 +522,11 @@ impl Model {
             return Err(PyValueError::new_err(format!("dt_scale = {dt_scale}: allowed (0, 1] (fraction of the stable step)")));
         }
         let opts = RunOptions { end_time, output_interval, dt_scale, viscoelastic, energy_growth_limit, separation_time, ..Default::default() };
+        let restored = match (frame_state, &model.frame) {
+            (Some(d), Some(f)) => Some(frame_state_from(d, f, &x)?),
+            (Some(_), None) => return Err(PyValueError::new_err("frame_state given but the model has no frame")),
+            (None, _) => None,
+        };
         let pool = thread_pool(threads)?;
         let started = std::time::Instant::now();
         let (state, out) = py
@@ -477,7 +534,9 @@ impl Model {
                 pool.install(|| {
                     let mut s = State::relaxed_at(model, x);
                     s.node_v = v;
-                    if let Some(f) = &model.frame {
+                    if let Some(fs) = restored {
+                        s.frame = Some(fs);
+                    } else if let Some(f) = &model.frame {
                         let fv = Vec3::from(frame_v.unwrap_or_default());
                         let fw = Vec3::from(frame_omega.unwrap_or_default());
                         s.frame = Some(FrameState::new(f, &s.node_x, fv, fw));
@@ -544,6 +603,7 @@ impl Model {
         let modes = model.frame.as_ref().map_or(0, |f| f.mode_count());
         d.set_item("frame_q", Array2::from_shape_fn((h.len(), modes), |(i, j)| h.frame_q[i][j]).into_pyarray(py))?;
         if let Some(fs) = &state.frame {
+            d.set_item("frame_state", frame_state_to(py, fs)?)?;
             d.set_item("frame_final_com_v", Array1::from(fs.com_v.as_slice().to_vec()).into_pyarray(py))?;
             d.set_item("frame_final_omega", Array1::from(fs.omega.as_slice().to_vec()).into_pyarray(py))?;
             d.set_item("frame_final_q", Array1::from(fs.mode_q.clone()).into_pyarray(py))?;

@@ -12,8 +12,12 @@ Each string end is then carried rigidly by the nearest point of the hoop's centr
 line (``ModeSet.shape_at(..., part="head")``): its mode translations are taken at the
 string end itself.
 
-Modes: the unstrung frame's (the strings are in the FE model with their own mass
-and tension). ``free`` and ``hand`` use the free-free modes, ``handle-clamped`` the
+Modes: the unstrung frame's, carrying the strings' compression (its geometric
+stiffness, ``build_model(prestress_only=True)``): the strings themselves are in the
+FE model with their own mass, stiffness and tension, and the frame starts in
+equilibrium with their pull (the core holds the start loads as prestress). Without
+the compression the strung FE racket rings above the unstrung frame instead of
+below it. ``free`` and ``hand`` use the free-free modes, ``handle-clamped`` the
 clamped ones (rigid body held); only modes below ``MODE_FREQUENCY_LIMIT`` are kept.
 The hand: translational springs and dampers at ``GRIP_FROM_BUTT`` along the handle,
 sharing the hand's total stiffness and damping, and an optional resistive torque.
@@ -83,7 +87,8 @@ def build_frame(racket: RacketSpec, mount: str, bed_mesh, end_x: np.ndarray, end
     """The frame for ``mount`` ("free" | "handle-clamped" | "hand"); end_x: string end positions [m],
     shape (ends, 3); end_nodes: their model node indices, shape (ends,); hand_stiffness [N/m] and
     hand_damping [N s/m]: the whole hand's, shared by the grip points; hand_torque [N m]."""
-    ms = modal_analysis(racket, mount="handle-clamped" if mount == "handle-clamped" else "free", count=modes)
+    ms = modal_analysis(racket, mount="handle-clamped" if mount == "handle-clamped" else "free", count=modes,
+                        prestress_only=True)
     keep = int(np.count_nonzero(ms.mode_frequency < MODE_FREQUENCY_LIMIT))
     freq, damp = ms.mode_frequency[:keep], ms.mode_damping_ratio[:keep]
     node_shape = ms.shape_at(end_x, part="head")[:keep, :, :3]

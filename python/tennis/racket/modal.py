@@ -96,14 +96,17 @@ class ModeSet:
 
 
 def modal_analysis(spec: RacketSpec, *, mount: str = "free", count: int = 6, clamp_length: float = CLAMP_LENGTH,
-                   element_size: float | None = None, model: FrameModel | None = None) -> ModeSet:
-    """The ``count`` lowest elastic modes of ``spec`` on ``mount`` (one of MOUNTS)."""
+                   element_size: float | None = None, model: FrameModel | None = None,
+                   prestress_only: bool = False) -> ModeSet:
+    """The ``count`` lowest elastic modes of ``spec`` on ``mount`` (one of MOUNTS); prestress_only: the
+    unstrung frame carrying the strings' compression (see racket.model.build_model)."""
     if mount not in MOUNTS:
         raise SpecError(f"mount = {mount!r}: allowed one of {', '.join(MOUNTS)}")
     if not 1 <= count <= 60:
         raise SpecError(f"modes = {count!r}: allowed integer in [1, 60] modes")
     if model is None:
-        model = build_model(spec, strung=mount == "strung", element_size=element_size)
+        model = build_model(spec, strung=mount == "strung", element_size=element_size,
+                            prestress_only=prestress_only and mount != "strung")
     mesh, k, m = model.mesh, model.stiffness, model.mass
     ndof = k.shape[0]
     rb = rigid_body(model)
@@ -118,7 +121,7 @@ def modal_analysis(spec: RacketSpec, *, mount: str = "free", count: int = 6, cla
         shapes[free] = y
         rigid_f = np.zeros(0)
     else:
-        if model.strung:
+        if model.strung or model.prestressed:
             r = beam.rigid_modes(mesh.node_x)
             p = np.eye(ndof) - r @ np.linalg.solve(r.T @ m @ r, r.T @ m)
             k = p.T @ k @ p

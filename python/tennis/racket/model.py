@@ -49,7 +49,9 @@ class PartBeam:
 class FrameModel:
     """spec, mesh; stiffness and mass: dense, shape (ndof, ndof), see module docstring;
     part_beam: PartBeam per part; point_x: extra-mass positions [m], shape (k, 3); point_mass [kg], (k,);
-    strung: whether the string bed is included."""
+    strung: whether the string bed is included; prestressed: whether the frame carries the strings'
+    compression (geometric stiffness) without the strings themselves (for an impact model that has its
+    own strings)."""
 
     spec: RacketSpec
     mesh: FrameMesh
@@ -59,6 +61,7 @@ class FrameModel:
     point_x: np.ndarray
     point_mass: np.ndarray
     strung: bool
+    prestressed: bool = False
 
     @property
     def dof_count(self) -> int:
@@ -131,8 +134,10 @@ def string_linear_density(spec: RacketSpec, mesh: FrameMesh) -> float:
 
 
 def build_model(spec: RacketSpec, *, strung: bool = False, element_size: float | None = None,
-                tension: bool = True) -> FrameModel:
-    """Assemble the frame; strung adds the string bed's mass and (if tension) its prestress."""
+                tension: bool = True, prestress_only: bool = False) -> FrameModel:
+    """Assemble the frame; strung adds the string bed's mass and (if tension) its prestress;
+    prestress_only adds just the frame's geometric stiffness under the string pulls (no string mass
+    or stiffness: the impact model's strings carry those)."""
     mesh = build_frame(spec, element_size=element_size)
     pb = part_beams(spec, mesh)
     n = 6 * mesh.node_count
@@ -158,11 +163,15 @@ def build_model(spec: RacketSpec, *, strung: bool = False, element_size: float |
         _add_linked(m_glob, node, beam.rigid_link(p - mesh.node_x[node]), m * np.eye(3))
     if strung:
         _add_string_bed(spec, mesh, k_glob, m_glob, rots, axial_ea, tension)
+    elif prestress_only:
+        k_bed, m_bed = k_glob.copy(), np.zeros_like(m_glob)
+        _add_string_bed(spec, mesh, k_bed, m_bed, rots, axial_ea, True, frame_only=True)
+        k_glob = k_bed
     return FrameModel(spec=spec, mesh=mesh, stiffness=k_glob, mass=m_glob, part_beam=pb, point_x=pts,
-                      point_mass=ms, strung=strung)
+                      point_mass=ms, strung=strung, prestressed=prestress_only)
 
 
-def _add_string_bed(spec, mesh, k_glob, m_glob, rots, axial_ea, tension):
+def _add_string_bed(spec, mesh, k_glob, m_glob, rots, axial_ea, tension, frame_only=False):
     pairs = string_chords(spec, mesh)
     mu = string_linear_density(spec, mesh)
     hole_node = [nearest_node(mesh, x, 2) for x in mesh.hole_x]
@@ -186,7 +195,8 @@ def _add_string_bed(spec, mesh, k_glob, m_glob, rots, axial_ea, tension):
         # the string pulls each hole towards the other
         load[6 * hole_node[a]:6 * hole_node[a] + 6] += links[a].T @ (t * e)
         load[6 * hole_node[b]:6 * hole_node[b] + 6] -= links[b].T @ (t * e)
-    k_glob += k_strings
+    if not frame_only:
+        k_glob += k_strings
     if t == 0.0:
         return
     # the pulls are self-equilibrated: fixing one node gives the frame's internal forces

@@ -4,38 +4,64 @@
   (after contact);
 - frame deflection: the elastic out-of-plane displacement Σ φ_j q_j at the impact
   point, and its largest value over the string ends, over the run [mm];
-- handle vibration at the hand (HAND_FROM_BUTT): the elastic acceleration, during
-  the run from the recorded modal coordinates (second differences) and after it by
-  each mode's free damped decay from its final q, q̇ (the frame is free or clamped
-  once the ball has left; a hand's grip is left out of that tail), over
-  ``VIBRATION_TAIL`` s: peak [m/s²], dominant frequency [Hz] (the mode with the
-  largest acceleration amplitude at the hand) and its decay time 1/(ζω) [ms];
+- handle vibration at the hand (HAND_FROM_BUTT): the elastic acceleration along the
+  bed normal, Σ φ_j q̈_j (second differences of the recorded modal coordinates),
+  during the impact and over a tail run of the strung frame alone after the ball has
+  left (``tail``, VIBRATION_TAIL s): peak [m/s²], dominant frequency [Hz] (peak of the
+  tail's spectrum) and decay time [ms] (1/e time of the tail's envelope, from a
+  log-linear fit of its peak per window);
 - modal participation: each mode's share of the frame's elastic (modal kinetic +
-  strain) energy at the end of the run [-].
+  strain) energy at the end of the impact run [-].
 """
 
 from __future__ import annotations
 
 import numpy as np
 
-#: length of the free-decay tail after the run [s]
-VIBRATION_TAIL = 0.05
-TAIL_SAMPLES = 5000
+#: length of the strung-frame run after the impact [s], and the window of its envelope fit [s]
+VIBRATION_TAIL = 0.02
+ENVELOPE_WINDOW = 0.002
 
 
-def _tail(q, qd, omega, zeta, t):
-    """Free damped response q(t), shape (t, modes), from q, q̇ at t = 0."""
-    wd = omega * np.sqrt(1 - zeta**2)
-    a = q
-    b = (qd + zeta * omega * q) / wd
-    env = np.exp(-np.outer(t, zeta * omega))
-    return env * (a * np.cos(np.outer(t, wd)) + b * np.sin(np.outer(t, wd)))
+def hand_acceleration(t: np.ndarray, q: np.ndarray, hand: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """(times [s], elastic acceleration at the hand [m/s^2]) from modal coordinates q, shape (s, modes), and
+    the hand's mode translations ``hand`` (modes,) [kg^-1/2]: second differences of q @ hand."""
+    if len(t) < 3:
+        return np.zeros(0), np.zeros(0)
+    u = q @ hand
+    dt = np.diff(t)
+    a = np.diff(np.diff(u) / dt) / (0.5 * (dt[1:] + dt[:-1]))
+    return t[1:-1], a
 
 
-def frame_summary(h: dict, frame, at) -> dict:
-    """Frame figures from the run's history dict ``h``, FrameBuild ``frame`` and the impact point ``at`` (x, y) [m]."""
-    t, q = h["time"], h["frame_q"]
-    freq, zeta = frame.mode_frequency, frame.mode_damping
+def dominant_frequency(t: np.ndarray, a: np.ndarray) -> float:
+    """Frequency [Hz] of the largest peak of the (zero-padded, Hann-windowed) spectrum of ``a``."""
+    n = 16 * len(a)
+    f = np.fft.rfftfreq(n, float(np.median(np.diff(t))))
+    spec = np.abs(np.fft.rfft((a - a.mean()) * np.hanning(len(a)), n))
+    spec[f < 20.0] = 0.0  # below the frame's modes: rigid drift of the run
+    return float(f[int(np.argmax(spec))])
+
+
+def decay_time(t: np.ndarray, a: np.ndarray) -> float | None:
+    """1/e time [s] of the envelope of ``a``: log-linear fit of the peak |a| per ENVELOPE_WINDOW."""
+    edges = np.arange(t[0], t[-1], ENVELOPE_WINDOW)
+    peaks, mids = [], []
+    for lo in edges[:-1]:
+        on = (t >= lo) & (t < lo + ENVELOPE_WINDOW)
+        if on.any():
+            peaks.append(np.abs(a[on]).max())
+            mids.append(lo + ENVELOPE_WINDOW / 2)
+    if len(peaks) < 3 or min(peaks) <= 0:
+        return None
+    slope = np.polyfit(mids, np.log(peaks), 1)[0]
+    return float(-1.0 / slope) if slope < 0 else None
+
+
+def frame_summary(h: dict, frame, at, tail: dict | None = None) -> dict:
+    """Frame figures from the impact run's history dict ``h``, FrameBuild ``frame``, the impact point
+    ``at`` (x, y) [m] and the history dict ``tail`` of the strung frame run on after the impact."""
+    freq = frame.mode_frequency
     omega = 2 * np.pi * freq
     out = {
         "racket_com_velocity": [float(v) for v in h["frame_final_com_v"]],
@@ -49,33 +75,26 @@ def frame_summary(h: dict, frame, at) -> dict:
         out.update({"frame_deflection_mm": 0.0, "frame_deflection_max_mm": 0.0, "handle_vibration": None,
                     "modal_participation": []})
         return out
+    q = h["frame_q"]
     at_shape = frame.shape_at([at[0], at[1], 0.0])[:, 0, 2]
     ends = frame.core["node_shape"][:, :, 2]
     out["frame_deflection_mm"] = float(np.abs(q @ at_shape).max() * 1e3)
     out["frame_deflection_max_mm"] = float(np.abs(q @ ends).max() * 1e3)
-    # handle: elastic acceleration along the bed normal at the hand
     hand = frame.hand_shape[:, 2]
-    run_acc = np.zeros(0)
-    if len(t) > 2:
-        dt = np.diff(t)
-        qdd = np.diff(np.diff(q, axis=0) / dt[:, None], axis=0) / (0.5 * (dt[1:] + dt[:-1]))[:, None]
-        run_acc = qdd @ hand
-    ts = np.linspace(0.0, VIBRATION_TAIL, TAIL_SAMPLES)
+    _, a_run = hand_acceleration(h["time"], q, hand)
+    vib = {"hand_from_butt_m": float(frame.hand_x[1] - frame.racket.butt_y),
+           "peak_acceleration_m_s2": float(np.abs(a_run).max()) if a_run.size else 0.0,
+           "dominant_frequency_hz": None, "decay_time_ms": None, "tail_s": 0.0}
+    if tail is not None and len(tail["time"]) > 8:
+        tt, a_tail = hand_acceleration(tail["time"], tail["frame_q"], hand)
+        tau = decay_time(tt, a_tail)
+        vib.update({"peak_acceleration_m_s2": max(vib["peak_acceleration_m_s2"], float(np.abs(a_tail).max())),
+                    "dominant_frequency_hz": dominant_frequency(tt, a_tail),
+                    "decay_time_ms": None if tau is None else tau * 1e3, "tail_s": float(tail["time"][-1])})
+    out["handle_vibration"] = vib
     qf, qdf = np.asarray(h["frame_final_q"]), np.asarray(h["frame_final_qd"])
-    tail = _tail(qf, qdf, omega, zeta, ts)
-    tail_acc = -(tail * omega**2) @ hand  # free decay: q'' ~ -omega^2 q (zeta small)
-    amplitude = np.abs(hand) * omega**2 * np.hypot(qf, qdf / omega)
-    dom = int(np.argmax(amplitude))
-    peak = max(float(np.abs(run_acc).max()) if run_acc.size else 0.0, float(np.abs(tail_acc).max()))
     energy = 0.5 * qdf**2 + 0.5 * (omega * qf) ** 2
     share = energy / energy.sum() if energy.sum() > 0 else energy
-    out["handle_vibration"] = {
-        "hand_from_butt_m": float(frame.hand_x[1] - frame.racket.butt_y),
-        "peak_acceleration_m_s2": peak,
-        "dominant_frequency_hz": float(freq[dom]),
-        "decay_time_ms": float(1e3 / (zeta[dom] * omega[dom])) if zeta[dom] > 0 else None,
-        "tail_s": VIBRATION_TAIL,
-    }
-    out["modal_participation"] = [{"frequency_hz": float(f), "kind": k, "energy_share": float(s)}
-                                  for f, k, s in zip(freq, frame.modes.mode_kind, share)]
+    out["modal_participation"] = [{"frequency_hz": float(f), "kind": k, "energy_share": float(e)}
+                                  for f, k, e in zip(freq, frame.modes.mode_kind, share)]
     return out
