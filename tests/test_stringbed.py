@@ -95,7 +95,7 @@ def test_low_speed_racket_impact_rebounds_with_topspin_and_balanced_energy():
     (["--tension", "20"], ["tension", "[50, 450]", "N"]),
     (["--pattern", "20x20"], ["pattern"]),
     (["--string", "steel"], ["string"]),
-    (["--mount", "hand"], ["mount"]),
+    (["--mount", "wobbly"], ["mount"]),
 ])
 def test_racket_bad_input_exits_2_with_one_line(args, words):
     p = subprocess.run([sys.executable, "-m", "tennis.cli", "racket", *args], capture_output=True, text=True)

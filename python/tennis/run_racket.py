@@ -90,6 +90,10 @@ def launch(ball_x: np.ndarray, ball_mass: np.ndarray, bed: StringBed, spec: Rack
     return x + start, spec.speed * direction + np.cross(omega, x)
 
 
+#: the tail restarts the string-string contacts without their friction history: allow for that
+TAIL_ENERGY_GROWTH = 0.25
+
+
 def run_tail(spec: RacketShot, bed: StringBed, frame: FrameBuild, h: dict, n_ball: int, *, threads: int = 0,
              tail_time: float = VIBRATION_TAIL) -> dict:
     """Run the strung frame on alone from the end of the impact run ``h`` (the ball has left) for
@@ -106,7 +110,7 @@ def run_tail(spec: RacketShot, bed: StringBed, frame: FrameBuild, h: dict, n_bal
     x[ends] = bed.node_x[ends]  # the frame nodes' start positions: their body offsets
     v = np.array(h["final_v"][n_ball:])
     return model.run(x, v, end_time=tail_time, separation_time=0.0, threads=threads, frame_state=h["frame_state"],
-                     energy_growth_limit=0.05)
+                     energy_growth_limit=TAIL_ENERGY_GROWTH)
 
 
 def run_racket(spec: RacketShot, *, threads: int = 0, end_time: float = 0.02, use_cache: bool = True,
@@ -124,11 +128,12 @@ def run_racket(spec: RacketShot, *, threads: int = 0, end_time: float = 0.02, us
     summary = racket_summary(h, spec)
     tail = None
     if frame is not None:
-        tail = run_tail(spec, bed, frame, h, n_ball, threads=threads) if tail_time > 0 else None
+        tail = run_tail(spec, bed, frame, h, n_ball, threads=threads) if tail_time > 0 and len(frame.mode_frequency) else None
         summary.update(frame_summary(h, frame, spec.at, tail))
         if tail is not None:
             summary["tail_steps"] = int(tail["steps"])
             summary["tail_wall_time_s"] = float(tail["wall_time"])
+            summary["tail_energy_error"] = float(tail["energy_error"])
         v_normal = spec.speed * math.cos(math.radians(spec.angle))
         summary["estimate"] = estimate(frame.racket, spec.at, inbound_speed=v_normal, ball_cor=ESTIMATE_BALL_COR,
                                        ball_mass=float(model.node_mass[:n_ball].sum()))

@@ -17,7 +17,10 @@ stiffness, ``build_model(prestress_only=True)``): the strings themselves are in 
 FE model with their own mass, stiffness and tension, and the frame starts in
 equilibrium with their pull (the core holds the start loads as prestress). Without
 the compression the strung FE racket rings above the unstrung frame instead of
-below it. ``free`` and ``hand`` use the free-free modes, ``handle-clamped`` the
+below it. The handle-clamped frame uses its unstrung clamped modes: with the
+handle held, the compressed frame alone is unstable (the head's rotation about the
+clamp loses stiffness that the strings give back), which a diagonal modal model
+cannot carry. ``free`` and ``hand`` use the free-free modes, ``handle-clamped`` the
 clamped ones (rigid body held); only modes below ``MODE_FREQUENCY_LIMIT`` are kept.
 The hand: translational springs and dampers at ``GRIP_FROM_BUTT`` along the handle,
 sharing the hand's total stiffness and damping, and an optional resistive torque.
@@ -87,9 +90,10 @@ def build_frame(racket: RacketSpec, mount: str, bed_mesh, end_x: np.ndarray, end
     """The frame for ``mount`` ("free" | "handle-clamped" | "hand"); end_x: string end positions [m],
     shape (ends, 3); end_nodes: their model node indices, shape (ends,); hand_stiffness [N/m] and
     hand_damping [N s/m]: the whole hand's, shared by the grip points; hand_torque [N m]."""
-    ms = modal_analysis(racket, mount="handle-clamped" if mount == "handle-clamped" else "free", count=modes,
-                        prestress_only=True)
-    keep = int(np.count_nonzero(ms.mode_frequency < MODE_FREQUENCY_LIMIT))
+    clamped = mount == "handle-clamped"
+    ms = modal_analysis(racket, mount="handle-clamped" if clamped else "free", count=max(modes, 1),
+                        prestress_only=not clamped)
+    keep = min(modes, int(np.count_nonzero(ms.mode_frequency < MODE_FREQUENCY_LIMIT)))
     freq, damp = ms.mode_frequency[:keep], ms.mode_damping_ratio[:keep]
     node_shape = ms.shape_at(end_x, part="head")[:keep, :, :3]
     hand_x = ms.handle_point(HAND_FROM_BUTT)

@@ -88,9 +88,10 @@ def frame_summary(h: dict, frame, at, tail: dict | None = None) -> dict:
     if tail is not None and len(tail["time"]) > 8:
         tt, a_tail = hand_acceleration(tail["time"], tail["frame_q"], hand)
         tau = decay_time(tt, a_tail)
+        moves = bool(np.abs(a_tail).max() > 0)  # a hand inside a handle clamp stays still
         vib.update({"peak_acceleration_m_s2": max(vib["peak_acceleration_m_s2"], float(np.abs(a_tail).max())),
-                    "dominant_frequency_hz": dominant_frequency(tt, a_tail),
-                    "decay_time_ms": None if tau is None else tau * 1e3, "tail_s": float(tail["time"][-1])})
+                    "dominant_frequency_hz": dominant_frequency(tt, a_tail) if moves else None,
+                    "decay_time_ms": None if tau is None or not moves else tau * 1e3, "tail_s": float(tail["time"][-1])})
     out["handle_vibration"] = vib
     qf, qdf = np.asarray(h["frame_final_q"]), np.asarray(h["frame_final_qd"])
     energy = 0.5 * qdf**2 + 0.5 * (omega * qf) ** 2

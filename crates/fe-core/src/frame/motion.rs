@@ -26,6 +26,10 @@ pub struct FrameState {
     pub mode_qd: Vec<f64>,
     /// Offsets of the frame nodes from the centre of mass [m], body frame, one per frame node.
     pub node_r: Vec<Vec3>,
+    /// Frame-node positions [m] and centre of mass [m] at the start: positions are built as
+    /// start + motion, so a frame that has not moved gives its nodes back bit for bit.
+    pub node_x0: Vec<Vec3>,
+    pub com_x0: Vec3,
     /// Offsets of the grip points from the centre of mass [m], body frame, one per grip point.
     pub grip_r: Vec<Vec3>,
     /// Where the hand holds each grip point [m], model frame, one per grip point.
@@ -65,6 +69,8 @@ impl FrameState {
             mode_q: vec![0.0; frame.mode_count()],
             mode_qd: vec![0.0; frame.mode_count()],
             node_r: frame.frame_nodes.iter().map(|&i| node_x[i as usize] - frame.com).collect(),
+            node_x0: frame.frame_nodes.iter().map(|&i| node_x[i as usize]).collect(),
+            com_x0: frame.com,
             grip_r: grip_x.iter().map(|x| x - frame.com).collect(),
             grip_anchor: grip_x,
             dissipated: 0.0,
@@ -89,7 +95,14 @@ impl FrameState {
 
     /// Position [m] and velocity [m/s] of frame node `k` (index into `frame_nodes`).
     pub fn node(&self, frame: &Frame, k: usize) -> (Vec3, Vec3) {
-        self.point(self.node_r[k], |j| frame.node_shape[j][k])
+        let (_, v) = self.point(self.node_r[k], |j| frame.node_shape[j][k]);
+        let r = self.node_r[k];
+        let mut u = Vec3::zeros();
+        for (j, q) in self.mode_q.iter().enumerate() {
+            u += frame.node_shape[j][k] * *q;
+        }
+        let x = self.node_x0[k] + (self.com_x - self.com_x0) + (self.rotation * r - r) + self.rotation * u;
+        (x, v)
     }
 
     /// Position [m] and velocity [m/s] of grip point `g`.

@@ -1,0 +1,143 @@
+"""The moving, flexible frame in impacts: string ends on the hole points, the strung
+frame's ringing against racket/modal.py, thread determinism, free / hand /
+handle-clamped shots on the coarse ball against the head-clamped one, CLI errors."""
+
+import json
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+from tennis import _core
+from tennis.build.frame import build_frame, map_string_ends
+from tennis.build.stringbed import STRING_PENALTY_SCALE, build_stringbed
+from tennis.presets.rackets import racket_preset
+from tennis.racket.modal import modal_analysis
+from tennis.results.frame import dominant_frequency
+from tennis.spec.strings import StringBedSpec
+
+SHOT = {"kind": "racket", "speed": 28.0, "angle": 23.0, "spin": -200.0, "at": "0.015,0.008", "mesh": "coarse"}
+
+
+@pytest.fixture(scope="module")
+def bed():
+    return build_stringbed(StringBedSpec(tension=289.0))
+
+
+@pytest.fixture(scope="module")
+def racket():
+    return racket_preset("itf-carbon")
+
+
+def test_every_string_end_maps_to_its_own_hole_point(bed, racket):
+    index, gap = map_string_ends(bed.mesh, modal_analysis(racket, count=1).mesh)
+    assert (index >= 0).all() and len(set(index)) == len(index) == len(bed.mesh.fixed_nodes)
+    # the bed's oval and the hoop's inner face are drawn apart by a few mm
+    assert np.nanmax(gap) < 0.01
+
+
+def _ringing_bed(bed, racket, modes=4):
+    ends = bed.mesh.fixed_nodes
+    frame = build_frame(racket, "free", bed.mesh, bed.node_x[ends], ends, modes=modes)
+    free = np.setdiff1d(np.arange(len(bed.node_x)), ends)
+    centre = free[np.argmin(np.linalg.norm(bed.node_x[free, :2], axis=1))]
+    model = _core.Model(node_x=bed.node_x, hex_nodes=np.zeros((0, 8), np.uint32), hex_part=np.zeros(0, np.uint32),
+                        parts=[], cables=bed.strings_input(), frame=frame.core,
+                        string_contact={"friction": 0.1, "penalty_scale": STRING_PENALTY_SCALE},
+                        node_load={"nodes": np.array([centre], np.uint32), "forces": np.array([[0.0, 0.0, -100.0]])})
+    return model, frame
+
+
+def test_strung_free_frame_rings_at_the_strung_modal_frequency_and_is_thread_independent(bed, racket):
+    model, frame = _ringing_bed(bed, racket)
+    x, v = bed.node_x, np.zeros_like(bed.node_x)
+    run = lambda end, threads: model.run(x, v, end_time=end, separation_time=0.0, threads=threads,  # noqa: E731
+                                         energy_growth_limit=1e30)
+    a, b = run(0.004, 1), run(0.004, 2)
+    assert np.array_equal(a["final_x"], b["final_x"]) and np.array_equal(a["frame_q"], b["frame_q"])
+    h = run(0.04, 0)
+    # hand displacement less the slow drift of the constant load (the acceleration favours the hoop modes)
+    t = h["time"]
+    u = h["frame_q"] @ frame.hand_shape[:, 2]
+    f = dominant_frequency(t, u - np.polyval(np.polyfit(t, u, 2), t))
+    strung = modal_analysis(racket, mount="strung", count=8).first_frequency
+    # the FE strings (own mass, stiffness, tension) on the compressed frame ~ the linearised strung racket
+    assert abs(f / strung - 1) < 0.06, (f, strung)
+    assert f < modal_analysis(racket, count=8).first_frequency  # stringing lowers the first frequency
+    # constant load on a racket at rest: the balance closes against the load's work
+    e = h["energy"]
+    assert abs(e["total"][-1]) < 2e-3 * e["external"][-1]
+
+
+@pytest.fixture(scope="module")
+def shots(tennis):
+    out = {}
+    for mount, extra in (("head-clamped", {}), ("free", {}), ("handle-clamped", {"modes": 0}),
+                         ("hand", {"hand_torque": 10.0})):
+        spec = tennis.spec_from_dict({**SHOT, "mount": mount, **extra})
+        out[mount] = tennis.run(spec)
+    return out
+
+
+def test_free_racket_conserves_momentum_and_rebounds_below_the_clamped_one(shots):
+    free, clamped = shots["free"], shots["head-clamped"]
+    s = free.summary
+    assert s["energy_error"] < 0.01
+    assert s["rebound_speed"] < clamped.summary["rebound_speed"]
+    assert s["rebound_speed"] > 0.5 * clamped.summary["rebound_speed"]
+    # momentum along the normal: ball + strings + frame
+    h = free.history
+    v_in = h["com_v"][0]
+    dp_ball = (h["com_v"][-1] - v_in)
+    m_ball = 0.0577
+    p_frame = s["racket_mass_kg"] * np.array(s["racket_com_velocity"])
+    assert abs(m_ball * dp_ball[2] + p_frame[2]) < 0.08 * abs(m_ball * dp_ball[2])
+    assert np.isfinite(s["frame_deflection_mm"]) and s["frame_deflection_mm"] > 0
+    vib = s["handle_vibration"]
+    assert vib["peak_acceleration_m_s2"] > 0 and 60.0 < vib["dominant_frequency_hz"] < 200.0
+    assert abs(sum(m["energy_share"] for m in s["modal_participation"]) - 1) < 1e-9
+    est = s["estimate"]
+    assert 0.1 < est["effective_mass_kg"] < 0.4 and 0.0 < est["apparent_cor"] < 1.0
+    assert free.history["energy"]["frame_kinetic"][-1] > 0
+
+
+def test_clamped_frame_without_modes_reproduces_the_head_clamped_shot(shots):
+    a, b = shots["head-clamped"].summary, shots["handle-clamped"].summary
+    for key in ("rebound_speed", "rebound_spin", "rebound_angle_deg", "contact_time_ms", "steps"):
+        assert a[key] == b[key], key
+
+
+def test_hand_mount_dissipates_in_the_grip(shots):
+    s, h = shots["hand"].summary, shots["hand"].history
+    assert s["energy_error"] < 0.01
+    assert h["energy"]["frame_dissipated"][-1] > 0
+    # the grip barely acts during the contact: the hand-held racket answers close to the free one
+    assert abs(s["rebound_speed"] / shots["free"].summary["rebound_speed"] - 1) < 0.05
+
+
+def test_cli_free_racket_json():
+    p = subprocess.run([sys.executable, "-m", "tennis.cli", "racket", "--mount", "free", "--racket", "itf-carbon",
+                        "--speed", "28", "--angle", "23", "--spin", "-200", "--at", "0.015,0.008", "--mesh", "coarse",
+                        "--modes", "4", "--json"], capture_output=True, text=True)
+    assert p.returncode == 0, p.stderr
+    d = json.loads(p.stdout)
+    for key in ("racket_com_velocity", "racket_angular_velocity", "frame_deflection_mm", "handle_vibration",
+                "modal_participation", "estimate"):
+        assert key in d, key
+    assert len(d["modal_participation"]) == 4
+
+
+@pytest.mark.parametrize("args, words", [
+    (["--mount", "wobbly"], ["mount", "free", "hand"]),
+    (["--mount", "free", "--racket", "nope"], ["racket", "itf-carbon"]),
+    (["--mount", "hand", "--hand-torque", "99"], ["hand_torque", "N m"]),
+    (["--mount", "free", "--modes", "99"], ["modes", "0..30"]),
+    (["--mount", "free", "--frame-modulus", "5"], ["frame_youngs_modulus", "Pa"]),
+])
+def test_frame_cli_errors_exit_2_naming_the_field(args, words):
+    p = subprocess.run([sys.executable, "-m", "tennis.cli", "racket", *args], capture_output=True, text=True)
+    assert p.returncode == 2
+    err = p.stderr.strip()
+    assert "\n" not in err and "Traceback" not in err
+    assert all(w in err for w in words), err
