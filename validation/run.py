@@ -140,7 +140,12 @@ def main(argv=None) -> int:
     p.add_argument("--ball-mesh", "--mesh", dest="mesh", default="default", help="ball mesh: coarse, default, fine")
     p.add_argument("--only", choices=("ball", "stringbed"), default=None, help="run one part only (default: both)")
     p.add_argument("--out", default="validation/out", help="output folder")
+    p.add_argument("--only", default="ball", help="ball (these scenarios) or racket (validation.racket: free racket)")
     a = p.parse_args(argv)
+    if a.only == "racket":
+        from validation import racket
+
+        return racket.main(["--mesh", a.mesh, "--out", a.out])
     out = Path(a.out)
     out.mkdir(parents=True, exist_ok=True)
     if a.only in (None, "ball"):

@@ -26,8 +26,8 @@ BALL_STRING_PENALTY_SCALE = 0.1
 #: contact points per cable element against the ball's faces (see contact/ball_string.rs)
 POINTS_PER_ELEMENT = 4
 #: ball-on-bed COR with the racket held [-], for the rigid-body ``estimate`` beside a moving-frame answer
-#: (the head-clamped normal COR of this model near 20-30 m/s)
-ESTIMATE_BALL_COR = 0.78
+#: (this model's head-clamped normal COR: 0.843 at 28 m/s, 23 deg, 200 rad/s backspin, default mesh)
+ESTIMATE_BALL_COR = 0.84
 
 
 def travel_direction(angle_deg: float) -> np.ndarray:
