@@ -40,34 +40,59 @@ def test_every_string_end_maps_to_its_own_hole_point(bed, racket):
 def _ringing_bed(bed, racket, modes=4):
     ends = bed.mesh.fixed_nodes
     frame = build_frame(racket, "free", bed.mesh, bed.node_x[ends], ends, modes=modes)
+    return _bed_with(bed, frame), frame
+
+
+def _bed_with(bed, frame):
+    ends = bed.mesh.fixed_nodes
     free = np.setdiff1d(np.arange(len(bed.node_x)), ends)
     centre = free[np.argmin(np.linalg.norm(bed.node_x[free, :2], axis=1))]
     model = _core.Model(node_x=bed.node_x, hex_nodes=np.zeros((0, 8), np.uint32), hex_part=np.zeros(0, np.uint32),
                         parts=[], cables=bed.strings_input(), frame=frame.core,
                         string_contact={"friction": 0.1, "penalty_scale": STRING_PENALTY_SCALE},
                         node_load={"nodes": np.array([centre], np.uint32), "forces": np.array([[0.0, 0.0, -100.0]])})
-    return model, frame
+    return model
 
 
-def test_strung_free_frame_rings_at_the_strung_modal_frequency_and_is_thread_independent(bed, racket):
-    model, frame = _ringing_bed(bed, racket)
-    x, v = bed.node_x, np.zeros_like(bed.node_x)
-    run = lambda end, threads: model.run(x, v, end_time=end, separation_time=0.0, threads=threads,  # noqa: E731
-                                         energy_growth_limit=1e30)
-    a, b = run(0.004, 1), run(0.004, 2)
-    assert np.array_equal(a["final_x"], b["final_x"]) and np.array_equal(a["frame_q"], b["frame_q"])
-    h = run(0.04, 0)
+def _ring_frequency(model, frame, bed, end_time=0.04):
+    h = model.run(bed.node_x, np.zeros_like(bed.node_x), end_time=end_time, separation_time=0.0,
+                  energy_growth_limit=1e30)
     # hand displacement less the slow drift of the constant load (the acceleration favours the hoop modes)
     t = h["time"]
     u = h["frame_q"] @ frame.hand_shape[:, 2]
-    f = dominant_frequency(t, u - np.polyval(np.polyfit(t, u, 2), t))
-    strung = modal_analysis(racket, mount="strung", count=8).first_frequency
-    # the FE strings (own mass, stiffness, tension) on the compressed frame ~ the linearised strung racket
-    assert abs(f / strung - 1) < 0.06, (f, strung)
-    assert f < modal_analysis(racket, count=8).first_frequency  # stringing lowers the first frequency
+    return dominant_frequency(t, u - np.polyval(np.polyfit(t, u, 2), t)), h
+
+
+def test_free_frame_with_strings_is_thread_independent(bed, racket):
+    model, _ = _ringing_bed(bed, racket)
+    x, v = bed.node_x, np.zeros_like(bed.node_x)
+    a, b = (model.run(x, v, end_time=0.004, separation_time=0.0, threads=n, energy_growth_limit=1e30) for n in (1, 2))
+    assert np.array_equal(a["final_x"], b["final_x"]) and np.array_equal(a["frame_q"], b["frame_q"])
+
+
+def test_strung_free_frame_rings_near_the_modal_frequencies(bed, racket):
+    model, frame = _ringing_bed(bed, racket)
+    f, h = _ring_frequency(model, frame, bed)
+    unstrung = modal_analysis(racket, count=8).first_frequency
+    # unstrung modes + FE strings: the strings' stiffness, without their compression of the frame, lifts it 7 %
+    assert 1.0 < f / unstrung < 1.12, (f, unstrung)
     # constant load on a racket at rest: the balance closes against the load's work
     e = h["energy"]
     assert abs(e["total"][-1]) < 2e-3 * e["external"][-1]
+    # the compressed frame's modes + FE strings ~ the linearised strung racket of racket/modal.py
+    ends = bed.mesh.fixed_nodes
+    ms = modal_analysis(racket, count=4, prestress_only=True)
+    assert ms.mode_frequency[0] < 0.7 * unstrung
+    import tennis.build.frame as bf
+
+    old, bf.FREE_PRESTRESS = bf.FREE_PRESTRESS, True
+    try:
+        compressed = build_frame(racket, "free", bed.mesh, bed.node_x[ends], ends, modes=4)
+    finally:
+        bf.FREE_PRESTRESS = old
+    f, _ = _ring_frequency(_bed_with(bed, compressed), compressed, bed)
+    strung = modal_analysis(racket, mount="strung", count=8).first_frequency
+    assert abs(f / strung - 1) < 0.06, (f, strung)
 
 
 @pytest.fixture(scope="module")

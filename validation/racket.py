@@ -36,7 +36,7 @@ KEYS = ("rebound_speed", "cor", "rebound_angle_deg", "rebound_spin", "contact_ti
 
 def _shot(mesh: str, **kw) -> dict:
     spec = tennis.spec_from_dict({"kind": "racket", "mount": "free", "tension": 289.0, "mesh": mesh, **kw})
-    s = tennis.run(spec, tail_time=0.0).summary
+    s = run_racket(spec, tail_time=0.0).summary
     row = {k: s[k] for k in KEYS}
     row["estimate_rebound_speed"] = s["estimate"]["rebound_speed"]
     return row

@@ -12,16 +12,18 @@ Each string end is then carried rigidly by the nearest point of the hoop's centr
 line (``ModeSet.shape_at(..., part="head")``): its mode translations are taken at the
 string end itself.
 
-Modes: the unstrung frame's, carrying the strings' compression (its geometric
-stiffness, ``build_model(prestress_only=True)``): the strings themselves are in the
-FE model with their own mass, stiffness and tension, and the frame starts in
-equilibrium with their pull (the core holds the start loads as prestress). Without
-the compression the strung FE racket rings above the unstrung frame instead of
-below it. The handle-clamped frame uses its unstrung clamped modes: with the
-handle held, the compressed frame alone is unstable (the head's rotation about the
-clamp loses stiffness that the strings give back), which a diagonal modal model
-cannot carry. ``free`` and ``hand`` use the free-free modes, ``handle-clamped`` the
-clamped ones (rigid body held); only modes below ``MODE_FREQUENCY_LIMIT`` are kept.
+Modes: the unstrung frame's (the strings are in the FE model with their own mass,
+stiffness and tension, and the frame starts in equilibrium with their pull: the
+core holds the start loads as prestress). ``free`` and ``hand`` use the free-free
+modes, ``handle-clamped`` the clamped ones (rigid body held); only modes below
+``MODE_FREQUENCY_LIMIT`` are kept. The strings' compression of the frame (its
+geometric softening) is left out by default: on ``itf-carbon`` it drops the frame's
+own first mode from 134 to 84 Hz at 20 GPa and to about 0 Hz at 10 GPa (the frame
+alone near buckling, held only by the FE strings), and with it the throat rebound
+rose as the frame softened, against the reference. Without it the strung FE racket
+rings 7 % above the unstrung frame (144 Hz at 20 GPa; the linearised strung racket
+of racket/modal.py: 121 Hz), and the free-racket scenarios follow the reference's
+trends. ``FREE_PRESTRESS = True`` selects the compressed modes (117 Hz strung).
 The hand: translational springs and dampers at ``GRIP_FROM_BUTT`` along the handle,
 sharing the hand's total stiffness and damping, and an optional resistive torque.
 """
@@ -40,6 +42,8 @@ MODE_FREQUENCY_LIMIT = 3000.0
 #: grip points [m from the butt] of the hand mount, and the hand position for vibration
 GRIP_FROM_BUTT = (0.03, 0.07, 0.11)
 HAND_FROM_BUTT = 0.07
+#: free and hand mounts: use the modes of the frame compressed by the strings (see the module docstring)
+FREE_PRESTRESS = False
 
 
 @dataclass(frozen=True)
@@ -92,7 +96,7 @@ def build_frame(racket: RacketSpec, mount: str, bed_mesh, end_x: np.ndarray, end
     hand_damping [N s/m]: the whole hand's, shared by the grip points; hand_torque [N m]."""
     clamped = mount == "handle-clamped"
     ms = modal_analysis(racket, mount="handle-clamped" if clamped else "free", count=max(modes, 1),
-                        prestress_only=not clamped)
+                        prestress_only=FREE_PRESTRESS and not clamped)
     keep = min(modes, int(np.count_nonzero(ms.mode_frequency < MODE_FREQUENCY_LIMIT)))
     freq, damp = ms.mode_frequency[:keep], ms.mode_damping_ratio[:keep]
     node_shape = ms.shape_at(end_x, part="head")[:keep, :, :3]
