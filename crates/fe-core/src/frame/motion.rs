@@ -79,30 +79,34 @@ impl FrameState {
         }
     }
 
-    /// Position [m] and velocity [m/s] of a point with body offset `r` and mode
+    /// Elastic displacement [m] and its rate [m/s], body frame, of a point with mode
     /// translations `shape(j)` [kg^-½].
-    fn point(&self, r: Vec3, shape: impl Fn(usize) -> Vec3) -> (Vec3, Vec3) {
-        let mut u = r;
+    fn elastic(&self, shape: impl Fn(usize) -> Vec3) -> (Vec3, Vec3) {
+        let mut u = Vec3::zeros();
         let mut ud = Vec3::zeros();
         for (j, (q, qd)) in self.mode_q.iter().zip(&self.mode_qd).enumerate() {
             let s = shape(j);
             u += s * *q;
             ud += s * *qd;
         }
-        let arm = self.rotation * u;
+        (u, ud)
+    }
+
+    /// Position [m] and velocity [m/s] of a point with body offset `r` and mode
+    /// translations `shape(j)` [kg^-½].
+    fn point(&self, r: Vec3, shape: impl Fn(usize) -> Vec3) -> (Vec3, Vec3) {
+        let (u, ud) = self.elastic(shape);
+        let arm = self.rotation * (r + u);
         (self.com_x + arm, self.com_v + self.omega.cross(&arm) + self.rotation * ud)
     }
 
     /// Position [m] and velocity [m/s] of frame node `k` (index into `frame_nodes`).
     pub fn node(&self, frame: &Frame, k: usize) -> (Vec3, Vec3) {
-        let (_, v) = self.point(self.node_r[k], |j| frame.node_shape[j][k]);
+        let (u, ud) = self.elastic(|j| frame.node_shape[j][k]);
         let r = self.node_r[k];
-        let mut u = Vec3::zeros();
-        for (j, q) in self.mode_q.iter().enumerate() {
-            u += frame.node_shape[j][k] * *q;
-        }
+        let arm = self.rotation * (r + u);
         let x = self.node_x0[k] + (self.com_x - self.com_x0) + (self.rotation * r - r) + self.rotation * u;
-        (x, v)
+        (x, self.com_v + self.omega.cross(&arm) + self.rotation * ud)
     }
 
     /// Position [m] and velocity [m/s] of grip point `g`.

@@ -152,3 +152,14 @@ fn bad_frame_input_names_the_field() {
     assert!(e.0.contains("node 0"), "{}", e.0);
 }
 
+
+#[test]
+fn a_mode_too_fast_for_the_step_is_refused_with_its_frequency() {
+    let mut input = frame_input(FrameMount::Free, 2);
+    input.mode_frequency[1] = 9.0e4;
+    let m = model(Some(input), false);
+    let mut s = plucked(&m);
+    let e = run(&m, &mut s, &opts(1e-4)).unwrap_err();
+    assert_eq!(e.kind, crate::error::DivergenceKind::FrameModeStep);
+    assert!(e.detail.contains("90000 Hz") && e.detail.contains("omega*dt"), "{}", e.detail);
+}
