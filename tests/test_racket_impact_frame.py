@@ -166,3 +166,12 @@ def test_frame_cli_errors_exit_2_naming_the_field(args, words):
     err = p.stderr.strip()
     assert "\n" not in err and "Traceback" not in err
     assert all(w in err for w in words), err
+
+
+def test_free_racket_shot_is_bit_identical_on_one_and_two_threads(tennis):
+    from tennis.run_racket import run_racket
+
+    spec = tennis.spec_from_dict({**SHOT, "mount": "free"})
+    a, b = (run_racket(spec, threads=n, tail_time=0.0) for n in (1, 2))
+    assert np.array_equal(a.extra["final_x"], b.extra["final_x"])
+    assert np.array_equal(a.history["frame_q"], b.history["frame_q"])
