@@ -11,7 +11,7 @@ conditions are copied below so an installed checkout works without it):
 
 The string-bed and head-clamped series live in ``validation/stringbed.py``.
 
-Usage: ``python -m validation.run [--only ball|stringbed] [--ball-mesh default] [--out validation/out]``.
+Usage: ``python -m validation.run [--only ball|stringbed|racket] [--ball-mesh default] [--out validation/out]``.
 Writes report.md, results.json (atomically) and PNG plots; ``--only stringbed``
 writes stringbed_report.md and stringbed_results.json, so the two parts can run
 separately into one folder.
@@ -138,14 +138,10 @@ def main(argv=None) -> int:
 
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("--ball-mesh", "--mesh", dest="mesh", default="default", help="ball mesh: coarse, default, fine")
-    p.add_argument("--only", choices=("ball", "stringbed"), default=None, help="run one part only (default: both)")
+    p.add_argument("--only", choices=("ball", "stringbed", "racket"), default=None,
+                   help="run one part only (default: all; racket = validation.racket, the free racket)")
     p.add_argument("--out", default="validation/out", help="output folder")
-    p.add_argument("--only", default="ball", help="ball (these scenarios) or racket (validation.racket: free racket)")
     a = p.parse_args(argv)
-    if a.only == "racket":
-        from validation import racket
-
-        return racket.main(["--mesh", a.mesh, "--out", a.out])
     out = Path(a.out)
     out.mkdir(parents=True, exist_ok=True)
     if a.only in (None, "ball"):
@@ -164,6 +160,10 @@ def main(argv=None) -> int:
             text += f"\n![{name}]({name})\n"
         _atomic(out / "stringbed_report.md", text)
         print(f"string-bed report: {out / 'stringbed_report.md'}")
+    if a.only in (None, "racket"):
+        from validation import racket
+
+        racket.main(["--mesh", a.mesh, "--out", a.out])
     return 0
 
 
