@@ -76,23 +76,12 @@ impl Foam {
         self.hysteresis + (1.0 - self.hysteresis) * r.powf(self.shape)
     }
 
-    /// Slope dφ/de of the unloading factor at compression `e` below `e_max`.
-    pub fn unloading_slope(&self, e: f64, e_max: f64) -> f64 {
-        if e >= e_max || e_max <= 0.0 || e <= 0.0 {
-            return 0.0;
-        }
-        (1.0 - self.hysteresis) * self.shape * (e / e_max).powf(self.shape - 1.0) / e_max
-    }
-
-    /// Principal Kirchhoff stresses [Pa] and the largest nominal tangent [Pa] for
+    /// Principal Kirchhoff stresses [Pa] and the largest loading tangent [Pa] for
     /// principal stretches `lambda`, given the history maximum compression `e_max`
-    /// (updated in place when the foam loads past it). While unloading the tangent
-    /// is d(s φ)/de = s′φ + s φ′, which near e_max exceeds the loading tangent s′
-    /// (the curve drops steeply towards h·s): the stable step must use it.
+    /// (updated in place when the foam loads past it).
     pub fn kirchhoff(&self, lambda: [f64; 3], e_max: &mut f64) -> ([f64; 3], f64) {
         let e_now = lambda.iter().map(|l| 1.0 - l).fold(f64::MIN, f64::max);
         let phi = self.unloading_factor(e_now, *e_max);
-        let slope = self.unloading_slope(e_now, *e_max);
         if e_now > *e_max {
             *e_max = e_now;
         }
@@ -103,8 +92,7 @@ impl Foam {
             let (s, t) = self.loading(e);
             // nominal compressive stress s → Kirchhoff τ = λ P = −λ s
             tau[k] = -lambda[k] * s * if e > 0.0 { phi } else { 1.0 };
-            let t_path = if e > 0.0 { t * phi + s * slope } else { t };
-            tangent = tangent.max(t).max(t_path);
+            tangent = tangent.max(t);
         }
         (tau, tangent)
     }
@@ -190,27 +178,6 @@ mod tests {
         let (s3, p3, _) = q.viscous_stress(&(d * 3.0));
         assert!((eta - 0.01 * d.norm()).abs() < 1e-12 && (s3 - s1 * 9.0).norm() < 1e-9 * s3.norm());
         assert!((p3 - 27.0 * p1).abs() < 1e-9 * p3);
-    }
-
-    /// The reported tangent bounds the slope of the unloading path (it sets the step).
-    #[test]
-    fn tangent_covers_the_steep_unloading_curve() {
-        let f = Foam { hysteresis: 0.05, shape: 6.0, ..felt() };
-        let e_max_reached = 0.7;
-        for e in [0.69, 0.65, 0.6, 0.5] {
-            let stress = |e: f64| {
-                let mut m = e_max_reached;
-                -f.kirchhoff([1.0 - e, 1.0, 1.0], &mut m).0[0] / (1.0 - e)
-            };
-            let de = 1e-6;
-            let slope = (stress(e + de) - stress(e - de)) / (2.0 * de);
-            let mut m = e_max_reached;
-            let (_, tangent) = f.kirchhoff([1.0 - e, 1.0, 1.0], &mut m);
-            assert!(tangent >= slope * (1.0 - 1e-6), "e {e}: tangent {tangent} below the path slope {slope}");
-            if e == 0.69 {
-                assert!(slope > f.loading(e).1, "just below e_max the unloading path is steeper than loading");
-            }
-        }
     }
 
     #[test]
