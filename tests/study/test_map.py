@@ -65,3 +65,16 @@ def test_map_plot_draws_the_outputs_of_a_finished_map_study(tmp_path, capsys, fa
     assert open(png, "rb").read(8) == b"\x89PNG\r\n\x1a\n"
     assert cli.main(["map", "plot", "map", "--y", "no_such_output"]) == 2
     assert "no_such_output" in capsys.readouterr().err
+
+
+def test_map_values_reads_nested_outputs_by_dotted_key():
+    from types import SimpleNamespace
+
+    runs = [SimpleNamespace(status="done", inputs={"at": f"{x:.4f},0.0000"},
+                            outputs={"handle_vibration": {"peak_acceleration_m_s2": 100.0 + x * 1e3}})
+            for x in (0.0, 0.03)]
+    catalog = SimpleNamespace(runs=lambda: runs)
+    points, values = map_values(catalog, "handle_vibration.peak_acceleration_m_s2")
+    assert points == [(0.0, 0.0), (0.03, 0.0)] and values == [100.0, 130.0]
+    with pytest.raises(StudyError, match="handle_vibration.peak_acceleration_m_s2"):
+        map_values(catalog, "no_such")

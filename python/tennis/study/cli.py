@@ -95,7 +95,9 @@ def _build(parser: argparse.ArgumentParser) -> None:
     build.add_argument("--spacing", type=float, default=0.03, metavar="M", help="grid spacing [m] (default 0.03)")
     build.add_argument("--margin", type=float, default=0.02, metavar="M",
                        help="keep points this far inside the bed outline [m] (default 0.02)")
-    build.add_argument("--mount", default="head-clamped", help="head-clamped or stringbed (default head-clamped)")
+    build.add_argument("--mount", default="head-clamped",
+                       help="head-clamped, stringbed, free, handle-clamped or hand (default head-clamped)")
+    build.add_argument("--racket", help="racket preset or spec for the free, handle-clamped and hand mounts")
     build.add_argument("--speed", type=float, default=30.0, metavar="M/S", help="inbound speed [m/s] (default 30)")
     build.add_argument("--angle", type=float, default=0.0, metavar="DEG", help="from the bed normal [deg] (default 0)")
     build.add_argument("--spin", type=float, default=0.0, metavar="RAD/S", help="[rad/s], + = topspin (default 0)")
@@ -134,6 +136,8 @@ def _map_base(args) -> dict:
             "pattern": args.pattern, "ball": {"mesh": args.mesh}}
     if args.tension is not None:
         base["tension"] = args.tension
+    if args.racket is not None:
+        base["racket"] = args.racket
     return base
 
 

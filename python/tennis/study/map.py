@@ -19,7 +19,9 @@ from tennis.study.errors import StudyError
 #: outputs a map is usually drawn of, with their units
 MAP_UNITS = {"rebound_speed": "m/s", "normal_cor": "-", "horizontal_cor": "-", "cor": "-", "rebound_spin": "rad/s",
              "rebound_sidespin": "rad/s", "contact_time_ms": "ms", "bed_deflection_mm": "mm",
-             "string_tension_peak_n": "N", "peak_force_n": "N"}
+             "string_tension_peak_n": "N", "peak_force_n": "N",
+             "handle_vibration.peak_acceleration_m_s2": "m/s^2", "handle_vibration.dominant_frequency_hz": "Hz",
+             "frame_deflection_mm": "mm"}
 
 
 def map_points(*, length: float, width: float, spacing: float, margin: float) -> list[tuple[float, float]]:
@@ -57,17 +59,21 @@ def _toml_value(value) -> str:
 
 
 def map_values(catalog: Catalog, y: str) -> tuple[list[tuple[float, float]], list[float]]:
-    """Impact points [m] and output ``y`` of every finished run of a map study."""
+    """Impact points [m] and output ``y`` of every finished run of a map study; ``y``
+    may be a dotted key into a nested output (handle_vibration.peak_acceleration_m_s2)."""
+    from tennis.study.table import outputs_flat
+
     points, values = [], []
     outputs_seen: set[str] = set()
     for record in catalog.runs():
         if record.status != "done" or not record.outputs:
             continue
-        outputs_seen.update(record.outputs)
+        flat = outputs_flat(record.outputs)
+        outputs_seen.update(flat)
         at = record.inputs.get("at")
         if at is None:
             raise StudyError("this study has no 'at' axis: build it with `tennis study map build`")
-        value = record.outputs.get(y)
+        value = flat.get(y)
         if isinstance(value, (int, float)) and math.isfinite(value):
             x_at, y_at = (float(t) for t in str(at).split(","))
             points.append((x_at, y_at))
