@@ -59,3 +59,27 @@ def test_console_script_is_installed():
     exe = pathlib.Path(sys.executable).parent / "tennis"
     p = subprocess.run([str(exe), "--help"], capture_output=True, text=True)
     assert p.returncode == 0 and "ball-surface" in p.stdout
+
+
+def test_run_shot_toml_matches_the_flag_command(tmp_path, capsys):
+    shot = tmp_path / "shot.toml"
+    shot.write_text('speed = 15.0\nangle = 20.0\nspin = -100.0\nsurface = "hard"\n[ball]\nmesh = "coarse"\n')
+    assert main(["run", str(shot), "--json"]) == 0
+    from_file = json.loads(capsys.readouterr().out)
+    assert main(["ball-surface", "--speed", "15", "--angle", "20", "--spin", "-100", "--mesh", "coarse", "--json"]) == 0
+    from_flags = json.loads(capsys.readouterr().out)
+    assert JSON_KEYS <= set(from_file)
+    assert from_file["rebound_speed"] == from_flags["rebound_speed"]  # deterministic solver
+
+
+@pytest.mark.parametrize("text,words", [
+    ("speed = 500.0\n", ["speed", "(0, 80]", "m/s"]),
+    ("speed = [\n", ["not valid TOML"]),
+    ('kind = "racket"\nat = "0.5,0.0"\n', ["at", "outside the string-bed", "m"]),
+])
+def test_run_shot_toml_bad_input_exits_2_with_one_line(tmp_path, text, words):
+    shot = tmp_path / "bad.toml"
+    shot.write_text(text)
+    p = subprocess.run([sys.executable, "-m", "tennis.cli", "run", str(shot)], capture_output=True, text=True)
+    assert p.returncode == 2, p.stderr
+    assert len(p.stderr.strip().splitlines()) == 1 and all(w in p.stderr for w in words), p.stderr

@@ -187,6 +187,45 @@ def cmd_racket(a) -> int:
     return 0
 
 
+def cmd_run(a) -> int:
+    """Run a complete TOML shot spec: kind = "ball-surface" (default) or "racket", any
+    field of the CLI (speed [m/s], angle [deg], spin [rad/s], at "x,y" [m], mount, racket,
+    tension [N], ...) and a [ball] table."""
+    import tomllib
+
+    import tennis
+
+    path = Path(a.spec_file)
+    try:
+        data = tomllib.loads(path.read_text())
+    except FileNotFoundError:
+        raise SpecError(f"spec file {a.spec_file}: not found") from None
+    except tomllib.TOMLDecodeError as err:
+        raise SpecError(f"spec file {a.spec_file}: not valid TOML: {err}") from None
+    spec = tennis.spec_from_dict(data)
+    r = tennis.run(spec, threads=a.threads)
+    s = r.summary
+    if getattr(spec, "kind", "ball-surface") == "racket":
+        out = {k: s[k] for k in RACKET_KEYS if k in s}
+        out.update({k: s[k] for k in FRAME_KEYS if k in s})
+        out.update({k: s[k] for k in ("inbound", "steps", "wall_time_s", "threads", "pass_seconds")})
+    else:
+        out = _json_summary(s)
+    if a.out:
+        Path(a.out).mkdir(parents=True, exist_ok=True)
+        _atomic_write(Path(a.out) / f"{path.stem}.json", json.dumps(s, indent=2, default=float))
+        try:
+            r.plot(Path(a.out) / f"{path.stem}.png")
+        except ImportError as e:
+            print(f"note: {e}", file=sys.stderr)
+    if a.json:
+        print(json.dumps(out, indent=2, default=float))
+    else:
+        for k, v in out.items():
+            print(f"{k:>24}: {v}")
+    return 0
+
+
 def cmd_stringbed(a) -> int:
     from tennis.spec.strings import StringBedSpec, tension_newtons
     from tennis.stringbed_checks import stringbed_report
@@ -231,6 +270,13 @@ def build_parser() -> argparse.ArgumentParser:
                        help="tension per string: N (289 or 289N), kgf (29.5kg) or lbf (65lb); allowed 50-450 N")
         q.add_argument("--string", default="nylon-1.32", help=f"string preset: {', '.join(STRING_PRESETS)}")
         q.add_argument("--pattern", default="16x19", help=f"mains x crosses: {', '.join(PATTERNS)}")
+
+    q = sub.add_parser("run", help="run a complete TOML shot spec (ball, racket, strings, mount, shot)")
+    q.add_argument("spec_file", metavar="SHOT.toml", help="the shot spec; kind = \"ball-surface\" or \"racket\"")
+    q.add_argument("--json", action="store_true", help="print JSON")
+    q.add_argument("--out", metavar="DIR", help="write the full summary JSON and the plot PNG here")
+    q.add_argument("--threads", type=int, default=0, help="core threads (0 = all cores)")
+    q.set_defaults(func=cmd_run)
 
     q = sub.add_parser("racket", help="ball on a racket: free, hand-held, handle- or head-clamped, or a string-bed on fixed ends")
     q.add_argument("--mount", default="head-clamped",
