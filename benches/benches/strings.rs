@@ -12,25 +12,13 @@ use fe_core::contact::string_string::string_string_forces;
 use fe_core::element::cable::cable_forces;
 use fe_core::fixtures::{BallFixture, StringGridFixture};
 use fe_core::solver::forces::{Buffers, Forces};
-use fe_core::solver::{relax, run, RelaxOptions, RunOptions};
+use fe_core::solver::{run, RunOptions};
 use fe_core::{Model, State, Vec3};
 
-/// The grid model and a state 1 ms into the impact.
+/// The grid model and a state 1 ms into a 30 m/s, 40 deg, 200 rad/s backspin impact.
 fn mid_impact() -> (Model, State) {
     let ball = BallFixture { cells: 8, prony_scale: 4.0, ..Default::default() };
-    let ball_model = ball.model();
-    let mut s = State::new(&ball_model);
-    relax(&ball_model, &mut s, &RelaxOptions::default()).expect("inflation converges");
-    let (model, x) = StringGridFixture { ball, ..Default::default() }.model(&s.node_x);
-    let n_ball = ball_model.node_count();
-    let mut st = State::relaxed_at(&model, x);
-    let (a, w) = (40f64.to_radians(), 200.0);
-    let c = st.node_x[..n_ball].iter().sum::<Vec3>() / n_ball as f64;
-    // travelling towards -x with backspin: spin -200 about the topspin axis -y
-    let omega = Vec3::new(0.0, w, 0.0);
-    for i in 0..n_ball {
-        st.node_v[i] = Vec3::new(-30.0 * a.sin(), 0.0, -30.0 * a.cos()) + omega.cross(&(st.node_x[i] - c));
-    }
+    let (model, _, mut st) = StringGridFixture { ball, ..Default::default() }.launched(30.0, 40.0, 200.0);
     run(&model, &mut st, &RunOptions { end_time: 1e-3, ..Default::default() }).expect("impact runs");
     (model, st)
 }

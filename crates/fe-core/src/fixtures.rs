@@ -232,4 +232,24 @@ impl StringGridFixture {
         });
         (Model::new(input).expect("fixture string grid compiles"), x)
     }
+
+    /// The fixture ball inflated, over the grid, launched at `speed` [m/s] towards
+    /// −x at `angle_deg` [deg] from the normal with `backspin` [rad/s] (a positive
+    /// rotation about +y for that travel); returns the model, the ball's node count
+    /// and the state.
+    pub fn launched(&self, speed: f64, angle_deg: f64, backspin: f64) -> (Model, usize, State) {
+        let ball_model = self.ball.model();
+        let mut s = State::new(&ball_model);
+        crate::solver::relax(&ball_model, &mut s, &crate::solver::RelaxOptions::default()).expect("inflation converges");
+        let (model, x) = self.model(&s.node_x);
+        let n_ball = ball_model.node_count();
+        let mut st = State::relaxed_at(&model, x);
+        let a = angle_deg.to_radians();
+        let c = st.node_x[..n_ball].iter().sum::<Vec3>() / n_ball as f64;
+        let omega = Vec3::new(0.0, backspin, 0.0);
+        for i in 0..n_ball {
+            st.node_v[i] = Vec3::new(-speed * a.sin(), 0.0, -speed * a.cos()) + omega.cross(&(st.node_x[i] - c));
+        }
+        (model, n_ball, st)
+    }
 }

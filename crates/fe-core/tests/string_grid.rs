@@ -4,27 +4,14 @@
 //! forces in a fixed order).
 
 use fe_core::fixtures::{BallFixture, StringGridFixture};
-use fe_core::solver::{relax, run, RelaxOptions, RunOptions, RunOutput};
-use fe_core::{Model, State, Vec3};
+use fe_core::solver::{run, RunOptions, RunOutput};
+use fe_core::{Model, State};
 
 /// The grid model, its ball node count, and a launched state: 20 m/s at 40 deg
 /// from the normal towards -x, 200 rad/s backspin.
 fn launched() -> (Model, usize, State) {
     let ball = BallFixture { cells: 4, prony_scale: 4.0, ..Default::default() };
-    let ball_model = ball.model();
-    let mut s = State::new(&ball_model);
-    relax(&ball_model, &mut s, &RelaxOptions::default()).expect("inflation converges");
-    let (model, x) = StringGridFixture { ball, ..Default::default() }.model(&s.node_x);
-    let n_ball = ball_model.node_count();
-    let mut st = State::relaxed_at(&model, x);
-    let a = 40f64.to_radians();
-    let c = st.node_x[..n_ball].iter().sum::<Vec3>() / n_ball as f64;
-    // backspin for travel towards -x is a positive rotation about +y
-    let omega = Vec3::new(0.0, 200.0, 0.0);
-    for i in 0..n_ball {
-        st.node_v[i] = Vec3::new(-20.0 * a.sin(), 0.0, -20.0 * a.cos()) + omega.cross(&(st.node_x[i] - c));
-    }
-    (model, n_ball, st)
+    StringGridFixture { ball, ..Default::default() }.launched(20.0, 40.0, 200.0)
 }
 
 fn impact(threads: usize, end_time: f64) -> (State, RunOutput) {
