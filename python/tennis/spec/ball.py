@@ -82,3 +82,26 @@ class BallSpec:
         if unknown:
             raise SpecError(f"unknown ball field(s) {', '.join(sorted(unknown))}: allowed {', '.join(sorted(names))}")
         return cls(**d)
+
+
+#: flat shot fields that belong to the ball
+BALL_SHOT_KEYS = {"variant", "temperature", "mesh"}
+
+
+def split_ball(d: dict, shot_cls) -> tuple[dict, BallSpec]:
+    """Split a flat or nested shot dict into the fields of ``shot_cls`` and its BallSpec:
+    ball fields come as ``{"ball": {...}}``, dotted ``"ball.x"`` keys or the flat
+    BALL_SHOT_KEYS. SpecError naming every unknown field and the allowed ones."""
+    d = dict(d)
+    ball = dict(d.pop("ball", None) or {})
+    for key in list(d):
+        if key.startswith("ball."):
+            ball[key[5:]] = d.pop(key)
+        elif key in BALL_SHOT_KEYS:
+            ball[key] = d.pop(key)
+    names = {f.name for f in dataclasses.fields(shot_cls)} - {"ball"}
+    unknown = set(d) - names
+    if unknown:
+        raise SpecError(f"unknown field(s) {', '.join(sorted(unknown))}: allowed "
+                        f"{', '.join(sorted(names | BALL_SHOT_KEYS | {'ball'}))}")
+    return d, BallSpec.from_dict(ball)

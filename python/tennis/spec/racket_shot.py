@@ -12,12 +12,11 @@ where the ball's centre would be when it first touches the undeflected bed.
 
 from __future__ import annotations
 
-import dataclasses
 from dataclasses import dataclass, field
 
 from tennis.errors import SpecError, check_choice, check_range
 from tennis.presets.strings import BALL_STRING_FRICTION, MOUNT_TENSION, STRING_STRING_FRICTION
-from tennis.spec.ball import BallSpec
+from tennis.spec.ball import BallSpec, split_ball
 from tennis.spec.strings import StringBedSpec
 
 MOUNTS = ("head-clamped", "stringbed", "free", "handle-clamped", "hand")
@@ -118,23 +117,9 @@ def parse_point(value) -> tuple[float, float]:
     return (x, y)
 
 
-_BALL_KEYS = {"variant", "temperature", "mesh"}
-
-
 def racket_from_dict(d: dict) -> RacketShot:
-    d = dict(d)
-    ball = dict(d.pop("ball", None) or {})
-    for key in list(d):
-        if key.startswith("ball."):
-            ball[key[5:]] = d.pop(key)
-        elif key in _BALL_KEYS:
-            ball[key] = d.pop(key)
-    names = {f.name for f in dataclasses.fields(RacketShot)} - {"ball"}
-    unknown = set(d) - names
-    if unknown:
-        raise SpecError(f"unknown field(s) {', '.join(sorted(unknown))}: allowed "
-                        f"{', '.join(sorted(names | _BALL_KEYS | {'ball'}))}")
+    d, ball = split_ball(d, RacketShot)
     for key in ("main_x", "cross_y"):
         if d.get(key) is not None:
             d[key] = tuple(d[key])
-    return RacketShot(ball=BallSpec.from_dict(ball), **d)
+    return RacketShot(ball=ball, **d)

@@ -12,9 +12,9 @@ import hashlib
 import json
 from dataclasses import dataclass, field
 
-from tennis.errors import SpecError, check_choice, check_range
+from tennis.errors import check_choice, check_range
 from tennis.presets.surfaces import SURFACES
-from tennis.spec.ball import BallSpec
+from tennis.spec.ball import BallSpec, split_ball
 
 KINDS = ("ball-surface",)
 
@@ -50,9 +50,6 @@ class BallSurfaceShot:
         return SURFACES[self.surface] if self.friction is None else self.friction
 
 
-_BALL_KEYS = {"variant", "temperature", "mesh"}
-
-
 def spec_from_dict(d: dict):
     """Build a validated spec from a flat or nested dict (see module docstring):
     a BallSurfaceShot, or a RacketShot when ``kind = "racket"``."""
@@ -61,19 +58,8 @@ def spec_from_dict(d: dict):
         from tennis.spec.racket_shot import racket_from_dict
 
         return racket_from_dict(d)
-    ball = dict(d.pop("ball", None) or {})
-    for key in list(d):
-        if key.startswith("ball."):
-            ball[key[5:]] = d.pop(key)
-        elif key in _BALL_KEYS:
-            ball[key] = d.pop(key)
-    names = {f.name for f in dataclasses.fields(BallSurfaceShot)} - {"ball"}
-    unknown = set(d) - names
-    if unknown:
-        raise SpecError(
-            f"unknown field(s) {', '.join(sorted(unknown))}: allowed {', '.join(sorted(names | _BALL_KEYS | {'ball'}))}"
-        )
-    return BallSurfaceShot(ball=BallSpec.from_dict(ball), **d)
+    fields, ball = split_ball(d, BallSurfaceShot)
+    return BallSurfaceShot(ball=ball, **fields)
 
 
 def spec_to_dict(spec) -> dict:
