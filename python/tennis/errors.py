@@ -29,3 +29,13 @@ def check_choice(field: str, value, choices) -> str:
 
 def _interval(lo, hi, lo_open, hi_open) -> str:
     return f"{'(' if lo_open else '['}{lo:g}, {hi:g}{')' if hi_open else ']'}"
+
+
+def check_fields(given, allowed, *, what: str = "", also: tuple[str, ...] = ()) -> None:
+    """SpecError naming every key of ``given`` that is not in ``allowed`` (and not in
+    ``also``), and listing what is allowed: ``also`` first, then ``allowed`` sorted."""
+    unknown = set(given) - set(allowed) - set(also)
+    if unknown:
+        prefix = f"{what} " if what else ""
+        raise SpecError(f"unknown {prefix}field(s) {', '.join(sorted(unknown))}: allowed "
+                        f"{', '.join([*also, *sorted(allowed)])}")

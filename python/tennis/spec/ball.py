@@ -5,7 +5,7 @@ from __future__ import annotations
 import dataclasses
 from dataclasses import dataclass
 
-from tennis.errors import SpecError, check_choice, check_range
+from tennis.errors import check_choice, check_fields, check_range
 from tennis.mesh.ball import MESH_PRESETS
 from tennis.presets.ball import BALL_PRESETS
 
@@ -77,10 +77,7 @@ class BallSpec:
 
     @classmethod
     def from_dict(cls, d: dict) -> "BallSpec":
-        names = {f.name for f in dataclasses.fields(cls)}
-        unknown = set(d) - names
-        if unknown:
-            raise SpecError(f"unknown ball field(s) {', '.join(sorted(unknown))}: allowed {', '.join(sorted(names))}")
+        check_fields(d, {f.name for f in dataclasses.fields(cls)}, what="ball")
         return cls(**d)
 
 
@@ -99,9 +96,5 @@ def split_ball(d: dict, shot_cls) -> tuple[dict, BallSpec]:
             ball[key[5:]] = d.pop(key)
         elif key in BALL_SHOT_KEYS:
             ball[key] = d.pop(key)
-    names = {f.name for f in dataclasses.fields(shot_cls)} - {"ball"}
-    unknown = set(d) - names
-    if unknown:
-        raise SpecError(f"unknown field(s) {', '.join(sorted(unknown))}: allowed "
-                        f"{', '.join(sorted(names | BALL_SHOT_KEYS | {'ball'}))}")
+    check_fields(d, {f.name for f in dataclasses.fields(shot_cls)} | BALL_SHOT_KEYS)
     return d, BallSpec.from_dict(ball)

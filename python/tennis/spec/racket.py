@@ -23,7 +23,7 @@ import json
 import math
 from dataclasses import dataclass, field
 
-from tennis.errors import SpecError, check_range
+from tennis.errors import SpecError, check_fields, check_range
 
 PARTS = ("handle", "throat", "head")
 
@@ -180,10 +180,7 @@ class RacketSpec:
 
 
 def _part_from_dict(part: str, d: dict) -> BeamPartSpec:
-    names = {f.name for f in dataclasses.fields(BeamPartSpec)}
-    unknown = set(d) - names
-    if unknown:
-        raise SpecError(f"unknown racket.{part} field(s) {', '.join(sorted(unknown))}: allowed {', '.join(sorted(names))}")
+    check_fields(d, {f.name for f in dataclasses.fields(BeamPartSpec)}, what=f"racket.{part}")
     return BeamPartSpec(**d)
 
 
@@ -208,10 +205,7 @@ def racket_from_dict(d: dict) -> RacketSpec:
         if key not in RACKET_PRESETS:
             raise SpecError(f"racket.preset = {name!r}: allowed one of {', '.join(RACKET_PRESETS)}")
         base = racket_to_dict(RACKET_PRESETS[key])
-    names = {f.name for f in dataclasses.fields(RacketSpec)}
-    unknown = set(d) - names
-    if unknown:
-        raise SpecError(f"unknown racket field(s) {', '.join(sorted(unknown))}: allowed preset, {', '.join(sorted(names))}")
+    check_fields(d, {f.name for f in dataclasses.fields(RacketSpec)}, what="racket", also=("preset",))
     for p in PARTS:
         if p in d:
             if not isinstance(d[p], dict):

@@ -10,7 +10,7 @@ from __future__ import annotations
 import dataclasses
 from dataclasses import dataclass
 
-from tennis.errors import SpecError, check_choice, check_range
+from tennis.errors import SpecError, check_choice, check_fields, check_range
 from tennis.presets.strings import BED_LENGTH, BED_WIDTH, PATTERNS, STRING_PRESETS, STRING_STRING_FRICTION
 
 #: tension limits [N]
@@ -73,10 +73,7 @@ class StringBedSpec:
 
     @classmethod
     def from_dict(cls, d: dict) -> "StringBedSpec":
-        names = {f.name for f in dataclasses.fields(cls)}
-        unknown = set(d) - names
-        if unknown:
-            raise SpecError(f"unknown stringbed field(s) {', '.join(sorted(unknown))}: allowed {', '.join(sorted(names))}")
+        check_fields(d, {f.name for f in dataclasses.fields(cls)}, what="stringbed")
         return cls(**d)
 
 
