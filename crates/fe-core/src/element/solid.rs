@@ -126,14 +126,10 @@ pub fn hex_kernel(
     let rate = l_vel.trace();
     let volume = j * reference.volume;
     let length = dilatational_length(reference, &f_inv);
-    // The reference density with the current length: for a crushed felt this is
-    // a step 1/λ shorter than the exact uniaxial limit (reference length over
-    // reference wave speed), but both that limit and the current density's √J
-    // shorter one let string-bed impacts grow energy where strings crush the felt
-    // (5 of 53 validation runs), so the conservative step stays until the mode that
-    // needs it is found.
-    let density = part.density;
-    let c = (modulus / density).sqrt();
+    // Current length with the reference density: for a crushed felt a step 1/λ
+    // below the uniaxial limit l₀/c₀, kept because l₀/c₀ (and a √J-shorter bound)
+    // let string-bed impacts grow energy where strings crush the felt.
+    let c = (modulus / part.density).sqrt();
     let mut q_speed = 0.0;
     if let Material::Foam(foam) = &part.material {
         if foam.viscosity > 0.0 || foam.viscosity_quadratic > 0.0 {
@@ -143,7 +139,7 @@ pub fn hex_kernel(
             out.viscous_power += power * volume;
             // a viscous stress η D shortens the step as a linear bulk viscosity of
             // the same size would: q = η/(ρ l)
-            q_speed += eta / (density * length);
+            q_speed += eta / (part.density * length);
         }
     }
     if rate < 0.0 {
