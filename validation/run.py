@@ -11,7 +11,7 @@ conditions are copied below so an installed checkout works without it):
 
 The string-bed and head-clamped series live in ``validation/stringbed.py``.
 
-Usage: ``python -m validation.run [--only ball|stringbed|racket] [--ball-mesh default] [--out validation/out]``.
+Usage: ``python -m validation.run [--only ball|stringbed|racket|design_study] [--ball-mesh default] [--out validation/out]``.
 Writes report.md, results.json (atomically) and PNG plots; ``--only stringbed``
 writes stringbed_report.md and stringbed_results.json, so the two parts can run
 separately into one folder.
@@ -138,8 +138,9 @@ def main(argv=None) -> int:
 
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("--ball-mesh", "--mesh", dest="mesh", default="default", help="ball mesh: coarse, default, fine")
-    p.add_argument("--only", choices=("ball", "stringbed", "racket"), default=None,
-                   help="run one part only (default: all; racket = validation.racket, the free racket)")
+    p.add_argument("--only", choices=("ball", "stringbed", "racket", "design_study"), default=None,
+                   help="run one part only (default: all; racket = validation.racket, the free racket; "
+                        "design_study = validation.design_study, 36 free-racket impacts on 2 workers)")
     p.add_argument("--out", default="validation/out", help="output folder")
     a = p.parse_args(argv)
     out = Path(a.out)
@@ -164,6 +165,10 @@ def main(argv=None) -> int:
         from validation import racket
 
         racket.main(["--mesh", a.mesh, "--out", a.out])
+    if a.only in (None, "design_study"):
+        from validation import design_study
+
+        design_study.main(["--mesh", a.mesh, "--out", a.out])
     return 0
 
 
