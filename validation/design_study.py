@@ -22,6 +22,7 @@ import sys
 from pathlib import Path
 
 from validation.run import _atomic
+from validation.studies import run_study
 
 #: [scenario.design_study], copied so an installed checkout runs without the reference file.
 #: Locations are racket-frame impact points (x across the bed, y towards the tip) [m].
@@ -48,20 +49,11 @@ def study_dict(mesh: str = "default") -> dict:
 def run_design_study(out: str | Path, mesh: str = "default", workers: int | None = 2, progress: bool = False) -> dict:
     """Run (or resume) the 36 impacts into ``out``/design_study; returns the results dict
     {"mesh", "study": counts and wall time, "rows": {variant: {location: outputs}}, "checks"}."""
-    from tennis.study.catalog import Catalog
-    from tennis.study.engine import study_run
-    from tennis.study.folder import StudyFolder
-    from tennis.study.runner import DaskRunner, SerialRunner
-    from tennis.study.spec import study_from_dict
-
-    folder = Path(out) / "design_study"
-    runner = SerialRunner() if workers in (None, 1) else DaskRunner(workers=workers)
-    report = study_run(study_from_dict(study_dict(mesh)), folder, runner=runner, progress=progress)
+    report, records = run_study(study_dict(mesh), Path(out) / "design_study", workers, progress)
     rows: dict[str, dict[str, dict]] = {v: {} for v in DESIGN_STUDY["variants"]}
     points = {f"{x:.3f},{y:.3f}": name for name, x, y in zip(LOCATIONS, DESIGN_STUDY["x"], DESIGN_STUDY["y"])}
-    with Catalog(StudyFolder(folder).catalog_path) as catalog:
-        for record in catalog.runs(statuses=["done"]):
-            rows[record.inputs["racket"]][points[record.inputs["at"]]] = record.outputs
+    for record in records:
+        rows[record.inputs["racket"]][points[record.inputs["at"]]] = record.outputs
     res = {"mesh": mesh, "study": report.as_dict(), "rows": rows}
     res["checks"] = design_checks(res) if report.done == report.total else None
     return res

@@ -11,7 +11,7 @@ conditions are copied below so an installed checkout works without it):
 
 The string-bed and head-clamped series live in ``validation/stringbed.py``.
 
-Usage: ``python -m validation.run [--only ball|stringbed|racket|design_study] [--ball-mesh default] [--out validation/out]``.
+Usage: ``python -m validation.run [--only ball|stringbed|racket|design_study|player_shots] [--ball-mesh default] [--out validation/out]``.
 Writes report.md, results.json (atomically) and PNG plots; ``--only stringbed``
 writes stringbed_report.md and stringbed_results.json, so the two parts can run
 separately into one folder.
@@ -138,9 +138,9 @@ def main(argv=None) -> int:
 
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("--ball-mesh", "--mesh", dest="mesh", default="default", help="ball mesh: coarse, default, fine")
-    p.add_argument("--only", choices=("ball", "stringbed", "racket", "design_study"), default=None,
+    p.add_argument("--only", choices=("ball", "stringbed", "racket", "design_study", "player_shots"), default=None,
                    help="run one part only (default: all; racket = validation.racket, the free racket; "
-                        "design_study = validation.design_study, 36 free-racket impacts on 2 workers)")
+                        "design_study, player_shots: the studies of those names on 2 workers)")
     p.add_argument("--out", default="validation/out", help="output folder")
     a = p.parse_args(argv)
     out = Path(a.out)
@@ -169,6 +169,10 @@ def main(argv=None) -> int:
         from validation import design_study
 
         design_study.main(["--mesh", a.mesh, "--out", a.out])
+    if a.only in (None, "player_shots"):
+        from validation import player_shots
+
+        player_shots.main(["--mesh", a.mesh, "--out", a.out])
     return 0
 
 
