@@ -96,7 +96,7 @@ def build_frame(racket: RacketSpec, mount: str, bed_mesh, end_x: np.ndarray, end
     hand_damping [N s/m]: the whole hand's, shared by the grip points; hand_torque [N m]."""
     clamped = mount == "handle-clamped"
     ms = modal_analysis(racket, mount="handle-clamped" if clamped else "free", count=max(modes, 1),
-                        prestress_only=FREE_PRESTRESS and not clamped)
+                        prestress_only=FREE_PRESTRESS and not clamped, use_cache=True)
     keep = min(modes, int(np.count_nonzero(ms.mode_frequency < MODE_FREQUENCY_LIMIT)))
     freq, damp = ms.mode_frequency[:keep], ms.mode_damping_ratio[:keep]
     node_shape = ms.shape_at(end_x, part="head")[:keep, :, :3]
