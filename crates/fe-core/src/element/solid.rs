@@ -126,20 +126,23 @@ pub fn hex_kernel(
     let rate = l_vel.trace();
     let volume = j * reference.volume;
     let length = dilatational_length(reference, &f_inv);
-    // Current length with the reference density: for a crushed felt a step 1/λ
-    // below the uniaxial limit l₀/c₀, kept because l₀/c₀ (and a √J-shorter bound)
-    // let string-bed impacts grow energy where strings crush the felt.
     let c = (modulus / part.density).sqrt();
     let mut q_speed = 0.0;
+    // The foam works in nominal stress: its stiffness is tangent · V₀Σ|Bₐ|² with the
+    // reference gradients, so its step length is the reference one (a crushed felt
+    // element is thin, but no stiffer per unit reference length than its tangent).
+    let mut step_length = length;
     if let Material::Foam(foam) = &part.material {
+        step_length = dilatational_length(reference, &Mat3::identity());
         if foam.viscosity > 0.0 || foam.viscosity_quadratic > 0.0 {
             let d = (l_vel + l_vel.transpose()) * 0.5;
             let (sigma, power, eta) = foam.viscous_stress(&d);
             tau += sigma * j;
             out.viscous_power += power * volume;
-            // a viscous stress η D shortens the step as a linear bulk viscosity of
-            // the same size would: q = η/(ρ l)
-            q_speed += eta / (part.density * length);
+            // a viscous stress η D damps the dilatational mode with ζ = q/c,
+            // q = η J l₀/(ρ₀ l²) (l₀, l: reference and current lengths; = η/(ρ₀ l)
+            // in uniaxial compression), and the step is l₀/(q + √(q² + c²))
+            q_speed += eta * j * step_length / (part.density * length * length);
         }
     }
     if rate < 0.0 {
@@ -148,7 +151,7 @@ pub fn hex_kernel(
         out.viscous_power += -q * rate * volume;
         q_speed += part.bulk_linear * c + part.bulk_quadratic * part.bulk_quadratic * length * rate.abs();
     }
-    out.dt = length / (q_speed + (q_speed * q_speed + c * c).sqrt());
+    out.dt = step_length / (q_speed + (q_speed * q_speed + c * c).sqrt());
     let p = tau * f_inv.transpose();
     *force = [Vec3::zeros(); 8];
     reference.stress_forces(&p, force);

@@ -7,6 +7,7 @@
 
 pub mod forces;
 pub mod relax;
+pub mod step;
 pub mod watchdog;
 
 pub use relax::{relax, RelaxOptions, RelaxReport};
@@ -40,6 +41,8 @@ pub struct RunOptions {
     pub separation_time: f64,
     /// Stop when the step falls below this fraction of the first step [-].
     pub dt_collapse_ratio: f64,
+    /// Largest rise of the step from one increment to the next [-] (`step::next_step`).
+    pub dt_growth: f64,
 }
 
 impl Default for RunOptions {
@@ -52,6 +55,7 @@ impl Default for RunOptions {
             energy_growth_limit: 0.05,
             separation_time: 2e-4,
             dt_collapse_ratio: 1e-3,
+            dt_growth: 0.01,
         }
     }
 }
@@ -228,7 +232,7 @@ pub fn run(model: &Model, state: &mut State, opts: &RunOptions) -> Result<RunOut
     let mut dt_prev = 0.0;
 
     loop {
-        let dt = opts.dt_scale * totals.dt_element;
+        let dt = step::next_step(opts.dt_scale * totals.dt_element, dt_prev, opts.dt_growth);
         if !(dt >= opts.dt_collapse_ratio * dt_first) {
             return Err(watchdog::limiter_error(
                 model,
