@@ -130,6 +130,14 @@ impl BallStringState {
     }
 }
 
+impl BallStringState {
+    /// Whether any ball node or string point is within the candidate skin of the
+    /// other side: contact is closed or can close within a few steps.
+    pub fn near(&self) -> bool {
+        !self.node_candidates.pairs.is_empty() || !self.point_candidates.pairs.is_empty()
+    }
+}
+
 fn watched<'a>(cables: &'a Cables, bs: &'a BallStringContact) -> impl Iterator<Item = usize> + 'a {
     bs.ball_nodes.iter().map(|&i| i as usize).chain(cables.cable_nodes.iter().flat_map(|n| [n[0] as usize, n[1] as usize]))
 }

@@ -43,6 +43,9 @@ pub struct RunOptions {
     pub dt_collapse_ratio: f64,
     /// Largest rise of the step from one increment to the next [-] (`step::next_step`).
     pub dt_growth: f64,
+    /// Longest step while the ball is near the strings, as a fraction of the step
+    /// the ball–string stiffness is tied to [-] (see `step`).
+    pub contact_step_ratio: f64,
 }
 
 impl Default for RunOptions {
@@ -56,6 +59,7 @@ impl Default for RunOptions {
             separation_time: 2e-4,
             dt_collapse_ratio: 1e-3,
             dt_growth: 0.01,
+            contact_step_ratio: 0.5,
         }
     }
 }
@@ -232,7 +236,11 @@ pub fn run(model: &Model, state: &mut State, opts: &RunOptions) -> Result<RunOut
     let mut dt_prev = 0.0;
 
     loop {
-        let dt = step::next_step(opts.dt_scale * totals.dt_element, dt_prev, opts.dt_growth);
+        let mut dt_stable = opts.dt_scale * totals.dt_element;
+        if let Some(bs) = state.ball_string.as_ref().filter(|b| b.near()) {
+            dt_stable = dt_stable.min(opts.contact_step_ratio * bs.dt_ref);
+        }
+        let dt = step::next_step(dt_stable, dt_prev, opts.dt_growth);
         if !(dt >= opts.dt_collapse_ratio * dt_first) {
             return Err(watchdog::limiter_error(
                 model,

@@ -14,6 +14,16 @@
 //! loop fed 5–7 % of energy into the strings' highest modes. Shrinking stays
 //! immediate (every increment remains below every element's stable step), and
 //! a slow rise bounds the modulation depth by `growth`.
+//!
+//! While the ball is near the strings the run also keeps the step at most
+//! `RunOptions::contact_step_ratio` of the step Δt₀ that the ball–string penalty is
+//! tied to (k = s·m/Δt₀²), for accuracy rather than stability: at Δt₀ the
+//! stick–slip history of the ball–string contacts scatters the rebound spin by
+//! about ±1.5 % with the step (30 m/s, 40 deg, 200 rad/s backspin, coarse ball,
+//! friction 0.2: 219–224 rad/s for step choices near Δt₀, 225 rad/s with steps of
+//! 0.25–0.5 µs), which hides the 2 % a friction change makes; at Δt₀/2 it is
+//! within about 1 %. The felt's step from its current length had kept the contact
+//! at 0.3–0.6 µs; from its reference length most of the contact ran at Δt₀.
 
 /// Step [s] of the next increment from the stable step `dt_stable` [s] of the
 /// current state and the previous step `dt_prev` [s] (≤ 0: none yet).
