@@ -154,7 +154,7 @@ FRAME_KEYS = ("racket_com_velocity", "racket_angular_velocity", "frame_deflectio
 def _racket_spec(a) -> dict:
     from tennis.spec.strings import tension_newtons
 
-    d = {"kind": "racket", "mount": a.mount, "speed": a.speed, "angle": a.angle, "spin": a.spin, "at": a.at,
+    d = {"kind": "racket", "mount": a.mount, "speed": a.speed, "angle": a.angle, "tilt": a.tilt, "spin": a.spin, "at": a.at,
          "string": a.string, "pattern": a.pattern, "mesh": a.mesh, "racket": a.racket, "modes": a.modes,
          "hand_torque": a.hand_torque}
     if a.frame_modulus is not None:
@@ -288,6 +288,9 @@ def build_parser() -> argparse.ArgumentParser:
     q.add_argument("--hand-torque", type=float, default=0.0, help="resistive wrist torque [N m] (hand mount), 0..50")
     q.add_argument("--speed", type=float, default=30.0, help="inbound speed [m/s] (0, 80]")
     q.add_argument("--angle", type=float, default=0.0, help="inbound angle from the bed normal [deg] [0, 85)")
+    q.add_argument("--tilt", type=float, default=0.0,
+                   help="turn of the plane of incidence about the bed normal [deg] (-90, 90); + turns the travel "
+                        "from -x towards the throat (-y)")
     q.add_argument("--spin", type=float, default=0.0, help="inbound spin [rad/s], + = topspin, backspin B is -B")
     q.add_argument("--at", default="0,0", help="impact point x,y [m] in the racket frame, e.g. 0.029,-0.017")
     bed_options(q)

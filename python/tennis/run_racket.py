@@ -17,7 +17,7 @@ from tennis.build.stringbed import STRING_PENALTY_SCALE, StringBed, build_string
 from tennis.results.frame import VIBRATION_TAIL, frame_summary
 from tennis.results.racket import racket_summary
 from tennis.results.result import Result
-from tennis.spec.racket_shot import FRAME_MOUNTS, RacketShot
+from tennis.spec.racket_shot import FRAME_MOUNTS, RacketShot, along_bed, topspin_axis, travel_direction
 from tennis.spec.shot import spec_to_dict
 
 #: gap between the ball and the highest string when the run starts [m]
@@ -28,17 +28,6 @@ POINTS_PER_ELEMENT = 4
 #: ball-on-bed COR with the racket held [-], for the rigid-body ``estimate`` beside a moving-frame answer
 #: (this model's head-clamped normal COR: 0.843 at 28 m/s, 23 deg, 200 rad/s backspin, default mesh)
 ESTIMATE_BALL_COR = 0.84
-
-
-def travel_direction(angle_deg: float) -> np.ndarray:
-    """Unit inbound velocity in the racket frame: from +x towards -x, down onto the bed."""
-    a = math.radians(angle_deg)
-    return np.array([-math.sin(a), 0.0, -math.cos(a)])
-
-
-def topspin_axis() -> np.ndarray:
-    """Axis of positive (top) spin: normal x travel direction = z x (-x) = -y."""
-    return np.array([0.0, -1.0, 0.0])
 
 
 def outer_faces(mesh) -> np.ndarray:
@@ -83,10 +72,10 @@ def launch(ball_x: np.ndarray, ball_mass: np.ndarray, bed: StringBed, spec: Rack
     x = ball_x - centre
     bottom = -x[:, 2].min()
     top = bed.node_x[:, 2].max() + spec.stringbed.material["diameter"] / 2
-    direction = travel_direction(spec.angle)
+    direction = travel_direction(spec.angle, spec.tilt)
     flight = LAUNCH_GAP / -direction[2]
     start = np.array([spec.at[0], spec.at[1], top + LAUNCH_GAP + bottom]) - direction * flight
-    omega = spec.spin * topspin_axis()
+    omega = spec.spin * topspin_axis(spec.tilt)
     return x + start, spec.speed * direction + np.cross(omega, x)
 
 
@@ -151,7 +140,8 @@ def run_racket(spec: RacketShot, *, threads: int = 0, end_time: float = 0.02, us
         "inflated_diameter_mm": ball.inflated_diameter * 1e3,
         "settled_tension_error": bed.tension_error,
         "broad_phase_builds": int(h["broad_phase_builds"]),
-        "inbound": {"speed": spec.speed, "angle_deg": spec.angle, "spin": spec.spin, "at": list(spec.at),
+        "inbound": {"speed": spec.speed, "angle_deg": spec.angle, "tilt_deg": spec.tilt, "spin": spec.spin,
+                    "at": list(spec.at),
                     "mount": spec.mount, "tension_n": spec.stringbed.tension,
                     **({"racket": spec.racket, "frame_youngs_modulus": spec.racket_spec.youngs_modulus}
                        if frame is not None else {})},
@@ -159,7 +149,7 @@ def run_racket(spec: RacketShot, *, threads: int = 0, end_time: float = 0.02, us
     keys = ("time", "normal_force", "tangential_force", "com_x", "com_v", "omega", "extent_normal", "contact_nodes",
             "gas_pressure", "gas_volume", "dt", "energy", "bed_deflection", "string_tension_change", "frame_force", "frame_com_x", "frame_com_v", "frame_omega", "frame_q")
     history = {k: h[k] for k in keys}
-    # the in-plane force along the ball's travel (-x): negative while it brakes the ball
-    history["tangential_force_along_travel"] = -h["tangential_force"][:, 0]
+    # the in-plane force along the ball's travel: negative while it brakes the ball
+    history["tangential_force_along_travel"] = h["tangential_force"] @ along_bed(spec.tilt)
     return Result(summary=summary, history=history, spec=spec_to_dict(spec), snapshot_x=h["snapshot_x"], mesh=mesh,
                   extra={"stringbed": bed, "n_ball": n_ball, "final_x": h["final_x"], "frame": frame, "tail": tail})

@@ -1,6 +1,9 @@
 """Rebound figures of a ball-on-racket shot, in the racket frame (z the bed normal
 on the ball's side, the ball travelling towards -x; spin about -y positive =
-topspin, DESIGN.md "Frames and signs")."""
+topspin, DESIGN.md "Frames and signs"). A tilted shot (``spec.tilt``) is measured in
+its own plane of incidence: the travel along the bed is -x turned by the tilt about
+z, topspin is about z x that direction; sidespin is about the bed normal z, which
+the tilt leaves where it is."""
 
 from __future__ import annotations
 
@@ -9,6 +12,7 @@ import math
 import numpy as np
 
 from tennis.results.kinematics import contact_window
+from tennis.spec.racket_shot import along_bed, topspin_axis
 
 
 def racket_summary(h: dict, spec) -> dict:
@@ -17,7 +21,7 @@ def racket_summary(h: dict, spec) -> dict:
     v_in_t, v_in_n = spec.speed * math.sin(a), spec.speed * math.cos(a)
     v_out = h["com_v"][-1]
     w_out = h["omega"][-1]
-    v_t, v_n = -v_out[0], v_out[2]
+    v_t, v_n = float(v_out @ along_bed(spec.tilt)), v_out[2]
     t0, t1 = contact_window(h["time"], h["normal_force"])
     on = (h["time"] >= t0) & (h["time"] <= t1)
     com = h["com_x"]
@@ -32,7 +36,7 @@ def racket_summary(h: dict, spec) -> dict:
         "normal_cor": normal_cor,
         "horizontal_cor": horizontal_cor,
         "rebound_angle_deg": float(math.degrees(math.atan2(v_t, v_n))),
-        "rebound_spin": float(-w_out[1]),
+        "rebound_spin": float(w_out @ topspin_axis(spec.tilt)),
         "rebound_sidespin": float(w_out[2]),
         "contact_time_ms": (t1 - t0) * 1e3,
         "peak_force_n": float(h["normal_force"].max()),

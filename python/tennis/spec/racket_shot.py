@@ -3,16 +3,22 @@
 Racket frame (DESIGN.md, "Frames and signs"): origin at the GSC, y along the long
 axis towards the tip, x across the bed, z the bed normal on the ball's side. The
 ball comes from the +x side (the reference study's "x positive towards the
-incoming ball") and travels towards -x in the x-z plane; ``angle`` is from the
-bed normal [deg]; ``spin`` [rad/s] is about the axis normal to the plane of
-incidence, positive = topspin relative to the ball's travel, so the reference
-data's inbound backspin B is spin = -B; ``at`` is the impact point (x, y) [m],
-where the ball's centre would be when it first touches the undeflected bed.
+incoming ball") and travels towards -x in the x-z plane; ``tilt`` [deg] turns that
+plane of incidence about the bed normal z, so the ball travels along
+(-sin a cos t, -sin a sin t, -cos a) for ``angle`` a and tilt t (positive tilt
+turns the travel from -x towards -y, towards the throat), and the spin axis turns
+with it; ``angle`` is from the bed normal [deg]; ``spin`` [rad/s] is about the axis
+normal to the plane of incidence, positive = topspin relative to the ball's travel,
+so the reference data's inbound backspin B is spin = -B; ``at`` is the impact point
+(x, y) [m], where the ball's centre would be when it first touches the undeflected bed.
 """
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
+
+import numpy as np
 
 from tennis.errors import SpecError, check_choice, check_range
 from tennis.presets.strings import BALL_STRING_FRICTION, MOUNT_TENSION, STRING_STRING_FRICTION
@@ -36,7 +42,8 @@ class RacketShot:
     modulus [Pa], 1e9..3e11 (None = the racket's); modes: elastic modes kept, 0..30;
     hand_stiffness [N/m] 0..1e6, hand_damping [N s/m] 0..1e3, hand_torque: resistive
     wrist torque [N m] 0..50 (hand mount); speed: inbound [m/s], (0, 80]; angle: from
-    the bed normal [deg], [0, 85); spin: [rad/s], |spin| <= 1500, + = topspin; at:
+    the bed normal [deg], [0, 85); tilt: turn of the plane of incidence about the bed normal
+    [deg], (-90, 90), 0 = the x-z plane; spin: [rad/s], |spin| <= 1500, + = topspin; at:
     impact point (x, y) [m] inside the bed; tension: per string [N], 50..450 (None =
     the mount's default: 289 N head-clamped, 150 N stringbed); string, pattern,
     main_x, cross_y, element_length: see StringBedSpec; string_friction: string-string
@@ -52,6 +59,7 @@ class RacketShot:
     hand_torque: float = 0.0
     speed: float = 30.0
     angle: float = 0.0
+    tilt: float = 0.0
     spin: float = 0.0
     at: tuple[float, float] = (0.0, 0.0)
     tension: float | None = None
@@ -70,6 +78,7 @@ class RacketShot:
         check_choice("mount", self.mount, MOUNTS)
         object.__setattr__(self, "speed", check_range("speed", self.speed, 0.0, 80.0, "m/s", lo_open=True))
         object.__setattr__(self, "angle", check_range("angle", self.angle, 0.0, 85.0, "deg", hi_open=True))
+        object.__setattr__(self, "tilt", check_range("tilt", self.tilt, -90.0, 90.0, "deg", lo_open=True, hi_open=True))
         object.__setattr__(self, "spin", check_range("spin", self.spin, -1500.0, 1500.0, "rad/s"))
         object.__setattr__(self, "ball_string_friction",
                            check_range("ball_string_friction", self.ball_string_friction, 0.0, 2.0, "(dimensionless)"))
@@ -102,6 +111,24 @@ class RacketShot:
         tension = MOUNT_TENSION.get(self.mount, MOUNT_TENSION["head-clamped"]) if self.tension is None else self.tension
         return StringBedSpec(tension=tension, string_friction=self.string_friction,
                              **{k: getattr(self, k) for k in _BED_FIELDS})
+
+
+def travel_direction(angle_deg: float, tilt_deg: float = 0.0) -> np.ndarray:
+    """Unit inbound velocity in the racket frame: down onto the bed, from +x towards -x in
+    the plane of incidence turned by ``tilt_deg`` about the bed normal."""
+    a, t = math.radians(angle_deg), math.radians(tilt_deg)
+    return np.array([-math.sin(a) * math.cos(t), -math.sin(a) * math.sin(t), -math.cos(a)])
+
+
+def along_bed(tilt_deg: float = 0.0) -> np.ndarray:
+    """Unit direction of the ball's travel along the bed: -x turned by ``tilt_deg`` about z."""
+    t = math.radians(tilt_deg)
+    return np.array([-math.cos(t), -math.sin(t), 0.0])
+
+
+def topspin_axis(tilt_deg: float = 0.0) -> np.ndarray:
+    """Axis of positive (top) spin: normal x travel along the bed (z x (-x) = -y at no tilt)."""
+    return np.cross([0.0, 0.0, 1.0], along_bed(tilt_deg))
 
 
 def parse_point(value) -> tuple[float, float]:
