@@ -202,6 +202,10 @@ fn frame_state_to<'py>(py: Python<'py>, fs: &FrameState) -> PyResult<Bound<'py, 
     d.set_item("qd", fs.mode_qd.clone())?;
     d.set_item("dissipated", fs.dissipated)?;
     d.set_item("prestress_work", fs.prestress_work)?;
+    d.set_item("swing_v", vec_of(&fs.swing_v))?;
+    d.set_item("swing_omega", vec_of(&fs.swing_omega))?;
+    d.set_item("swing_time", fs.swing_time)?;
+    d.set_item("hand_work", fs.hand_work)?;
     if let Some(p) = &fs.prestress {
         d.set_item("prestress_force", vec_of(&p.force))?;
         d.set_item("prestress_torque", vec_of(&p.torque))?;
@@ -225,6 +229,13 @@ fn frame_state_from(d: &Bound<'_, PyDict>, frame: &fe_core::frame::Frame, node_x
     }
     fs.dissipated = get_or(d, "dissipated", 0.0)?;
     fs.prestress_work = get_or(d, "prestress_work", 0.0)?;
+    // the hand carries on along the swing it started with
+    if d.get_item("swing_v")?.is_some() {
+        fs.swing_v = v3("swing_v")?;
+        fs.swing_omega = v3("swing_omega")?;
+        fs.swing_time = get(d, "swing_time")?;
+    }
+    fs.hand_work = get_or(d, "hand_work", 0.0)?;
     if d.get_item("prestress_force")?.is_some() {
         let modal: Vec<f64> = get(d, "prestress_modal")?;
         if modal.len() != frame.mode_count() {

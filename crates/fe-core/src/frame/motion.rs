@@ -1,6 +1,13 @@
 //! The frame's motion: rigid body (centre of mass, orientation, angular velocity)
 //! and modal coordinates, advanced by the same staggered central difference as the
 //! nodes: velocities at half steps, positions at whole steps.
+//!
+//! A hand-held frame that starts moving (a swing) keeps its hand on the swing: each
+//! grip anchor carries on with the frame's starting rigid motion (translation at the
+//! starting centre-of-mass velocity, rotation at the starting angular velocity about
+//! the starting centre of mass), the grip dampers act on the velocity relative to
+//! the anchor and the wrist torque on the angular velocity relative to the swing's.
+//! The work the hand does along that path is external work.
 
 use super::Frame;
 use crate::{Mat3, Vec3};
@@ -32,8 +39,16 @@ pub struct FrameState {
     pub com_x0: Vec3,
     /// Offsets of the grip points from the centre of mass [m], body frame, one per grip point.
     pub grip_r: Vec<Vec3>,
-    /// Where the hand holds each grip point [m], model frame, one per grip point.
+    /// Where the hand holds each grip point at the start [m], model frame, one per grip point.
     pub grip_anchor: Vec<Vec3>,
+    /// The frame's starting rigid motion, which the hand carries on with: centre-of-mass
+    /// velocity [m/s] and angular velocity [rad/s], model frame.
+    pub swing_v: Vec3,
+    pub swing_omega: Vec3,
+    /// Time since the start of the swing [s].
+    pub swing_time: f64,
+    /// Work of the hand moving along the swing on the frame [J] (external work).
+    pub hand_work: f64,
     /// Energy dissipated by modal damping, grip dampers and the grip torque [J].
     pub dissipated: f64,
     /// Loads of the string prestress at the start, which the frame carries in its
@@ -73,6 +88,10 @@ impl FrameState {
             com_x0: frame.com,
             grip_r: grip_x.iter().map(|x| x - frame.com).collect(),
             grip_anchor: grip_x,
+            swing_v: com_v,
+            swing_omega: omega,
+            swing_time: 0.0,
+            hand_work: 0.0,
             dissipated: 0.0,
             prestress: None,
             prestress_work: 0.0,
@@ -115,6 +134,20 @@ impl FrameState {
         self.point(self.grip_r[g], |j| grip.grip_shape[j][g])
     }
 
+    /// Position [m] and velocity [m/s] of the hand's anchor of grip point `g` now: the
+    /// start anchor carried on by the swing (it stays put, bit for bit, when the frame starts at rest).
+    fn anchor(&self, g: usize) -> (Vec3, Vec3) {
+        let r = self.grip_r[g];
+        let turned = rotation_of(self.swing_omega * self.swing_time) * r;
+        (self.grip_anchor[g] + self.swing_v * self.swing_time + (turned - r), self.swing_v + self.swing_omega.cross(&turned))
+    }
+
+    /// Force of grip point `g` on the frame [N] at position `x` [m] and velocity `v` [m/s].
+    fn grip_force(&self, grip: &super::Grip, g: usize, x: Vec3, v: Vec3) -> Vec3 {
+        let (a, va) = self.anchor(g);
+        -(x - a) * grip.grip_stiffness - (v - va) * grip.grip_damping
+    }
+
     /// Write the frame nodes' positions and velocities into the node arrays.
     pub fn place_nodes(&self, frame: &Frame, node_x: &mut [Vec3], node_v: &mut [Vec3]) {
         for (k, &i) in frame.frame_nodes.iter().enumerate() {
@@ -150,7 +183,7 @@ impl FrameState {
         if let Some(grip) = &frame.grip {
             for g in 0..grip.grip_x.len() {
                 let (x, v) = self.grip_point(frame, g);
-                let f = -(x - self.grip_anchor[g]) * grip.grip_stiffness - v * grip.grip_damping;
+                let f = self.grip_force(grip, g, x, v);
                 add(&mut out, x, f, &|j| grip.grip_shape[j][g]);
             }
             out.torque += self.grip_torque(grip.grip_torque);
@@ -173,7 +206,7 @@ impl FrameState {
             // the grip's own loads are not prestress: take them back out
             for g in 0..grip.grip_x.len() {
                 let (x, v) = self.grip_point(frame, g);
-                let f = -(x - self.grip_anchor[g]) * grip.grip_stiffness - v * grip.grip_damping;
+                let f = self.grip_force(grip, g, x, v);
                 p.force -= f;
                 p.torque -= (x - self.com_x).cross(&f);
             }
@@ -182,15 +215,18 @@ impl FrameState {
         self.prestress = Some(p);
     }
 
-    /// Resistive wrist torque [N m]: −T ω/|ω|, linear below GRIP_TORQUE_OMEGA.
+    /// Resistive wrist torque [N m]: −T w/|w| on the angular velocity relative to the
+    /// swing's, w = ω − ω_swing, linear below GRIP_TORQUE_OMEGA.
     fn grip_torque(&self, limit: f64) -> Vec3 {
-        -self.omega * (limit / self.omega.norm().max(GRIP_TORQUE_OMEGA))
+        let w = self.omega - self.swing_omega;
+        -w * (limit / w.norm().max(GRIP_TORQUE_OMEGA))
     }
 
     /// Advance by one step: velocities by `h` [s] (the mean of the steps either side),
     /// positions by `dt` [s], under `loads` taken at the current positions.
     pub fn advance(&mut self, frame: &Frame, loads: &FrameLoads, h: f64, dt: f64) {
         let grip_before: Vec<(Vec3, Vec3)> = frame.grip.as_ref().map_or(vec![], |g| (0..g.grip_x.len()).map(|i| self.grip_point(frame, i)).collect());
+        let anchor_before: Vec<(Vec3, Vec3)> = (0..grip_before.len()).map(|g| self.anchor(g)).collect();
         let grip_torque = frame.grip.as_ref().map_or(Vec3::zeros(), |g| self.grip_torque(g.grip_torque));
         let q_before = self.mode_q.clone();
         let c_before = self.com_x;
@@ -201,7 +237,8 @@ impl FrameState {
             let momentum = inertia * self.omega + loads.torque * h;
             self.omega = inertia.try_inverse().map_or(Vec3::zeros(), |inv| inv * momentum);
             self.rotation = rotation_of(self.omega * dt) * self.rotation;
-            self.dissipated -= grip_torque.dot(&self.omega) * dt;
+            self.dissipated -= grip_torque.dot(&(self.omega - self.swing_omega)) * dt;
+            self.hand_work += grip_torque.dot(&self.swing_omega) * dt;
         }
         for j in 0..frame.mode_count() {
             let (w, z) = (frame.mode_omega[j], frame.mode_damping[j]);
@@ -220,10 +257,18 @@ impl FrameState {
             w -= p.modal.iter().zip(self.mode_q.iter().zip(&q_before)).map(|(q0, (a, b))| q0 * (a - b)).sum::<f64>();
             self.prestress_work += w;
         }
+        self.swing_time += dt;
         if let Some(grip) = &frame.grip {
-            for (g, (x_old, v_old)) in grip_before.iter().enumerate() {
+            for (g, ((x_old, v_old), (a_old, va_old))) in grip_before.iter().zip(&anchor_before).enumerate() {
                 let (x_new, _) = self.grip_point(frame, g);
-                self.dissipated += grip.grip_damping * v_old.dot(&(x_new - x_old));
+                let (a_new, _) = self.anchor(g);
+                let v_rel = v_old - va_old;
+                self.dissipated += grip.grip_damping * v_rel.dot(&((x_new - x_old) - (a_new - a_old)));
+                // the hand's pull along the anchor's move: the spring at the mean stretch (so that,
+                // with the frame's trapezoid work, the spring's energy change is accounted exactly)
+                // and the damper at the force it put on the frame this step
+                let stretch = 0.5 * ((x_old - a_old) + (x_new - a_new));
+                self.hand_work -= (stretch * grip.grip_stiffness + v_rel * grip.grip_damping).dot(&(a_new - a_old));
             }
         }
     }
@@ -236,7 +281,7 @@ impl FrameState {
         if let Some(grip) = &frame.grip {
             for g in 0..grip.grip_x.len() {
                 let (x, _) = self.grip_point(frame, g);
-                strain += 0.5 * grip.grip_stiffness * (x - self.grip_anchor[g]).norm_squared();
+                strain += 0.5 * grip.grip_stiffness * (x - self.anchor(g).0).norm_squared();
             }
         }
         (rigid + modal_kinetic, strain)

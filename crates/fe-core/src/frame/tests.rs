@@ -1,6 +1,6 @@
 //! Frame invariants on a single pretensioned string across the frame, plucked in its
 //! middle: momentum and energy of string + free frame, clamped frame = fixed ends,
-//! modal frequency, grip dissipation.
+//! modal frequency, grip dissipation, a swung hand-held frame.
 
 use super::*;
 use crate::element::cable::{CableInput, StringFamily, StringInput};
@@ -162,4 +162,31 @@ fn a_mode_too_fast_for_the_step_is_refused_with_its_frequency() {
     let e = run(&m, &mut s, &opts(1e-4)).unwrap_err();
     assert_eq!(e.kind, crate::error::DivergenceKind::FrameModeStep);
     assert!(e.detail.contains("90000 Hz") && e.detail.contains("omega*dt"), "{}", e.detail);
+}
+
+#[test]
+fn swung_hand_carries_on_with_the_swing_and_the_balance_closes() {
+    let mut input = frame_input(FrameMount::Hand, 2);
+    input.grip = Some(Grip {
+        grip_x: vec![Vec3::new(0.0, -0.25, 0.0), Vec3::new(0.0, -0.2, 0.0)],
+        grip_shape: vec![vec![Vec3::new(0.0, 0.0, 0.5); 2], vec![Vec3::new(0.0, 0.0, -0.3); 2]],
+        grip_stiffness: 2e4,
+        grip_damping: 5.0,
+        grip_torque: 0.5,
+    });
+    let com = input.com;
+    let m = model(Some(input), false);
+    let (v0, w0) = (Vec3::new(3.0, 1.0, 20.0), Vec3::new(0.0, 0.0, 25.0));
+    let mut s = plucked(&m);
+    for i in 0..m.node_count() {
+        s.node_v[i] += v0 + w0.cross(&(s.node_x[i] - com));
+    }
+    s.frame = Some(FrameState::new(m.frame.as_ref().unwrap(), &s.node_x, v0, w0));
+    let out = run(&m, &mut s, &opts(4e-3)).expect("runs");
+    let fs = s.frame.as_ref().unwrap();
+    // a hand held still would brake a 20 m/s swing by its springs (2e4 N/m over 80 mm) within the run
+    assert!((fs.com_v - v0).norm() < 0.02 * v0.norm(), "com_v {:?}", fs.com_v);
+    assert!((fs.omega - w0).norm() < 0.05 * w0.norm(), "omega {:?}", fs.omega);
+    assert!(fs.hand_work != 0.0 && s.energy.frame_dissipated > 0.0);
+    assert!(out.energy_error < 0.0105, "energy error {}", out.energy_error);
 }

@@ -20,7 +20,7 @@ use crate::frame::{FrameState, MODE_STEP_LIMIT};
 use crate::model::Model;
 use crate::probe::{History, Sample};
 use crate::state::State;
-use crate::Vec3;
+use crate::{Mat3, Vec3};
 use forces::{evaluate, Buffers, Forces, PassTotals};
 
 /// Options of an impact run.
@@ -91,10 +91,22 @@ fn extent_along(model: &Model, x: &[Vec3], n: Vec3) -> f64 {
     hi - lo
 }
 
-/// Largest displacement of a string node against the normal `n` since `x0` [m].
-fn bed_deflection(model: &Model, x: &[Vec3], x0: &[Vec3], n: Vec3) -> f64 {
+/// Largest displacement of a string node against the normal `n` since `x0` [m]; on a
+/// frame that moves, relative to the frame's rigid motion since `start` (its centre of
+/// mass [m] and orientation then: start positions and normal are carried with the
+/// frame), so that a swing or the recoil does not count as deflection.
+fn bed_deflection(model: &Model, x: &[Vec3], x0: &[Vec3], n: Vec3, frame: Option<&FrameState>, start: Option<&(Vec3, Mat3)>) -> f64 {
+    let moving = model.frame.as_ref().is_some_and(|f| f.rigid_moves());
     model.cables.as_ref().map_or(0.0, |c| {
-        c.cable_nodes.iter().flatten().map(|&i| (x0[i as usize] - x[i as usize]).dot(&n)).fold(0.0, f64::max)
+        let nodes = c.cable_nodes.iter().flatten();
+        match (frame, start) {
+            (Some(fs), Some((c0, r0))) if moving => {
+                let turn = fs.rotation * r0.transpose();
+                let n = turn * n;
+                nodes.map(|&i| (fs.com_x + turn * (x0[i as usize] - c0) - x[i as usize]).dot(&n)).fold(0.0, f64::max)
+            }
+            _ => nodes.map(|&i| (x0[i as usize] - x[i as usize]).dot(&n)).fold(0.0, f64::max),
+        }
     })
 }
 
@@ -115,6 +127,8 @@ struct Accounts {
     cable_start: f64,
     friction_start: f64,
     x_start: Vec<Vec3>,
+    /// The frame's centre of mass [m] and orientation [-] at the start.
+    frame_start: Option<(Vec3, Mat3)>,
 }
 
 /// Friction energy dissipated by every contact so far [J].
@@ -127,10 +141,10 @@ fn friction_dissipated(state: &State) -> f64 {
 fn update_energy(model: &Model, state: &mut State, t: &PassTotals, acc: &Accounts, dt: f64) {
     let dissipated = friction_dissipated(state);
     let external = load_work(model, &state.node_x, &acc.x_start);
-    let (frame_kinetic, frame_elastic, frame_dissipated, prestress_work) = match (&model.frame, &state.frame) {
+    let (frame_kinetic, frame_elastic, frame_dissipated, frame_work) = match (&model.frame, &state.frame) {
         (Some(f), Some(s)) => {
             let (k, el) = s.energy(f);
-            (k, el, s.dissipated, s.prestress_work)
+            (k, el, s.dissipated, s.prestress_work + s.hand_work)
         }
         _ => (0.0, 0.0, 0.0, 0.0),
     };
@@ -154,7 +168,7 @@ fn update_energy(model: &Model, state: &mut State, t: &PassTotals, acc: &Account
     // their work is counted where it goes instead of showing as an energy error
     e.friction = dissipated + t.stick_energy() - acc.friction_start;
     e.contact = -acc.work_contact - e.friction;
-    e.external = external + prestress_work;
+    e.external = external + frame_work;
 }
 
 /// Advance `state` through an impact. The state must already be prestressed
@@ -206,6 +220,7 @@ pub fn run(model: &Model, state: &mut State, opts: &RunOptions) -> Result<RunOut
         cable_start: totals.cable_energy,
         friction_start: friction_dissipated(state) + totals.stick_energy(),
         x_start: state.node_x.clone(),
+        frame_start: state.frame.as_ref().map(|f| (f.com_x, f.rotation)),
     };
     let tension_of = |b: &Buffers| model.cables.as_ref().map_or(vec![], |c| string_tensions(c, &b.cable.cable_out));
     let string_tension_start = tension_of(&buffers);
@@ -281,7 +296,7 @@ pub fn run(model: &Model, state: &mut State, opts: &RunOptions) -> Result<RunOut
                 time: state.time,
                 normal_force: totals.plane.normal_force + on_ball.dot(&normal),
                 tangential_force: totals.plane.tangential_force + on_ball - normal * on_ball.dot(&normal),
-                bed_deflection: bed_deflection(model, &state.node_x, &acc.x_start, normal),
+                bed_deflection: bed_deflection(model, &state.node_x, &acc.x_start, normal, state.frame.as_ref(), acc.frame_start.as_ref()),
                 string_tension_change: tension_change,
                 frame_force,
                 com_x: cx,
