@@ -30,9 +30,13 @@ def launch_state(x: np.ndarray, mass: np.ndarray, *, speed: float, angle_deg: fl
 
 
 def run(spec: BallSurfaceShot, *, threads: int = 0, end_time: float = 0.02, use_cache: bool = True) -> Result:
-    """Simulate ``spec`` (a BallSurfaceShot or a RacketShot). threads: rayon threads
+    """Simulate ``spec`` (a BallSurfaceShot, a RacketShot or a court-frame SwingShot). threads: rayon threads
     for the core (0 = all cores). Raises tennis.SimulationError with a diagnosis if
     the run diverges."""
+    if hasattr(spec, "swing"):
+        from tennis.court import run_swing
+
+        return run_swing(spec, threads=threads, end_time=end_time, use_cache=use_cache)
     if getattr(spec, "kind", None) == "racket":
         from tennis.run_racket import run_racket
 

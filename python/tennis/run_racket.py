@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import math
 import time
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -14,6 +15,7 @@ from tennis.analytic.rigid_racket import estimate
 from tennis.build.ball import build_ball, compile_ball
 from tennis.build.frame import FrameBuild, build_frame
 from tennis.build.stringbed import STRING_PENALTY_SCALE, StringBed, build_stringbed
+from tennis.errors import SpecError
 from tennis.results.frame import VIBRATION_TAIL, frame_summary
 from tennis.results.racket import racket_summary
 from tennis.results.result import Result
@@ -28,6 +30,24 @@ POINTS_PER_ELEMENT = 4
 #: ball-on-bed COR with the racket held [-], for the rigid-body ``estimate`` beside a moving-frame answer
 #: (this model's head-clamped normal COR: 0.843 at 28 m/s, 23 deg, 200 rad/s backspin, default mesh)
 ESTIMATE_BALL_COR = 0.84
+
+
+@dataclass(frozen=True)
+class RacketMotion:
+    """The starting motion of a shot whose racket moves (a swing), racket axes at the start:
+    ball_v: the ball's centre velocity [m/s], shape (3,); ball_omega: its spin [rad/s], shape (3,);
+    frame_v: the racket's centre-of-mass velocity [m/s], shape (3,); frame_omega: its angular
+    velocity [rad/s], shape (3,). The shot's speed, angle and tilt are the ball's velocity relative
+    to the impact point's."""
+
+    ball_v: tuple[float, float, float]
+    ball_omega: tuple[float, float, float]
+    frame_v: tuple[float, float, float]
+    frame_omega: tuple[float, float, float]
+
+    def point_velocity(self, point, com) -> np.ndarray:
+        """Starting velocity [m/s] of the racket point ``point`` [m] with the centre of mass at ``com`` [m]."""
+        return np.asarray(self.frame_v, float) + np.cross(self.frame_omega, np.asarray(point, float) - np.asarray(com, float))
 
 
 def outer_faces(mesh) -> np.ndarray:
@@ -65,9 +85,11 @@ def compile_racket(spec: RacketShot, bed: StringBed) -> tuple[_core.Model, objec
     return model, mesh, n_ball, frame
 
 
-def launch(ball_x: np.ndarray, ball_mass: np.ndarray, bed: StringBed, spec: RacketShot) -> tuple[np.ndarray, np.ndarray]:
+def launch(ball_x: np.ndarray, ball_mass: np.ndarray, bed: StringBed, spec: RacketShot,
+           motion: RacketMotion | None = None) -> tuple[np.ndarray, np.ndarray]:
     """Ball positions and velocities [m], [m/s] so that its centre is over ``at`` when
-    its lowest point reaches the top of the strings."""
+    its lowest point reaches the top of the strings (along the travel relative to the
+    racket; ``motion``: the ball's absolute velocity and spin instead of the shot's)."""
     centre = (ball_x * ball_mass[:, None]).sum(axis=0) / ball_mass.sum()
     x = ball_x - centre
     bottom = -x[:, 2].min()
@@ -75,6 +97,8 @@ def launch(ball_x: np.ndarray, ball_mass: np.ndarray, bed: StringBed, spec: Rack
     direction = travel_direction(spec.angle, spec.tilt)
     flight = LAUNCH_GAP / -direction[2]
     start = np.array([spec.at[0], spec.at[1], top + LAUNCH_GAP + bottom]) - direction * flight
+    if motion is not None:
+        return x + start, np.asarray(motion.ball_v, float) + np.cross(motion.ball_omega, x)
     omega = spec.spin * topspin_axis(spec.tilt)
     return x + start, spec.speed * direction + np.cross(omega, x)
 
@@ -102,19 +126,36 @@ def run_tail(spec: RacketShot, bed: StringBed, frame: FrameBuild, h: dict, n_bal
                      energy_growth_limit=TAIL_ENERGY_GROWTH)
 
 
+#: mounts whose racket may start moving (a clamped handle holds the rigid body)
+MOVING_MOUNTS = ("free", "hand")
+
+
 def run_racket(spec: RacketShot, *, threads: int = 0, end_time: float = 0.02, use_cache: bool = True,
-               tail_time: float = VIBRATION_TAIL) -> Result:
+               tail_time: float = VIBRATION_TAIL, motion: RacketMotion | None = None) -> Result:
     """Simulate ``spec``; raises tennis.SimulationError with a diagnosis if the run diverges. Frame mounts
-    then run the strung frame on alone for ``tail_time`` [s] (0: no tail) for the handle vibration."""
+    then run the strung frame on alone for ``tail_time`` [s] (0: no tail) for the handle vibration.
+    ``motion``: a swing's starting motion (free and hand mounts): the racket, its strings and the ball
+    start with it, and the racket-frame figures are taken relative to the impact point's starting velocity."""
+    if motion is not None and spec.mount not in MOVING_MOUNTS:
+        raise SpecError(f"mount = {spec.mount!r}: a moving racket needs one of {', '.join(MOVING_MOUNTS)}")
     started = time.perf_counter()
     ball = build_ball(spec.ball, threads=threads, use_cache=use_cache)
     bed = build_stringbed(spec.stringbed, threads=threads, use_cache=use_cache)
     model, mesh, n_ball, frame = compile_racket(spec, bed)
-    bx, bv = launch(ball.node_x, model.node_mass[:n_ball], bed, spec)
+    bx, bv = launch(ball.node_x, model.node_mass[:n_ball], bed, spec, motion)
     x = np.vstack([bx, bed.node_x])
-    v = np.vstack([bv, np.zeros_like(bed.node_x)])
-    h = model.run(x, v, end_time=end_time, threads=threads)
-    summary = racket_summary(h, spec)
+    point_v = None
+    if motion is None:
+        v = np.vstack([bv, np.zeros_like(bed.node_x)])
+        h = model.run(x, v, end_time=end_time, threads=threads)
+    else:
+        com = np.asarray(frame.core["com"], float)
+        # the strings ride on the swinging frame
+        v = np.vstack([bv, np.asarray(motion.frame_v, float) + np.cross(motion.frame_omega, bed.node_x - com)])
+        point_v = motion.point_velocity([spec.at[0], spec.at[1], 0.0], com)
+        h = model.run(x, v, end_time=end_time, threads=threads, frame_v=tuple(map(float, motion.frame_v)),
+                      frame_omega=tuple(map(float, motion.frame_omega)))
+    summary = racket_summary(h, spec, point_v=point_v)
     tail = None
     if frame is not None:
         tail = run_tail(spec, bed, frame, h, n_ball, threads=threads) if tail_time > 0 and len(frame.mode_frequency) else None
@@ -143,6 +184,7 @@ def run_racket(spec: RacketShot, *, threads: int = 0, end_time: float = 0.02, us
         "inbound": {"speed": spec.speed, "angle_deg": spec.angle, "tilt_deg": spec.tilt, "spin": spec.spin,
                     "at": list(spec.at),
                     "mount": spec.mount, "tension_n": spec.stringbed.tension,
+                    **({"point_velocity": [float(c) for c in point_v]} if motion is not None else {}),
                     **({"racket": spec.racket, "frame_youngs_modulus": spec.racket_spec.youngs_modulus}
                        if frame is not None else {})},
     })

@@ -15,17 +15,21 @@ from tennis.results.kinematics import contact_window
 from tennis.spec.racket_shot import along_bed, topspin_axis
 
 
-def racket_summary(h: dict, spec) -> dict:
-    """Summary numbers from the run's history dict ``h``."""
+def racket_summary(h: dict, spec, *, point_v=None) -> dict:
+    """Summary numbers from the run's history dict ``h``; ``point_v`` [m/s], shape (3,): the
+    impact point's starting velocity of a swung racket, which the rebound is measured against."""
     a = math.radians(spec.angle)
     v_in_t, v_in_n = spec.speed * math.sin(a), spec.speed * math.cos(a)
-    v_out = h["com_v"][-1]
+    v_out = h["com_v"][-1] if point_v is None else h["com_v"][-1] - np.asarray(point_v, float)
     w_out = h["omega"][-1]
     v_t, v_n = float(v_out @ along_bed(spec.tilt)), v_out[2]
     t0, t1 = contact_window(h["time"], h["normal_force"])
     on = (h["time"] >= t0) & (h["time"] <= t1)
     com = h["com_x"]
     travel = com[on][-1, :2] - com[on][0, :2] if on.any() else np.zeros(2)
+    if point_v is not None and on.any():
+        # along the bed as the racket's impact point sees it
+        travel = travel - np.asarray(point_v, float)[:2] * (h["time"][on][-1] - h["time"][on][0])
     extent = h["extent_normal"]
     normal_cor = float(v_n / v_in_n)
     horizontal_cor = float(v_t / v_in_t) if v_in_t > 1e-9 else None

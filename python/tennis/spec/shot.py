@@ -52,8 +52,13 @@ class BallSurfaceShot:
 
 def spec_from_dict(d: dict):
     """Build a validated spec from a flat or nested dict (see module docstring):
-    a BallSurfaceShot, or a RacketShot when ``kind = "racket"``."""
+    a BallSurfaceShot, a RacketShot when ``kind = "racket"``, or a court-frame
+    tennis.court.SwingShot when a racket shot also has a ``swing`` table."""
     d = dict(d)
+    if d.get("kind") == "racket" and "swing" in d:
+        from tennis.court import swing_shot_from_dict
+
+        return swing_shot_from_dict(d)
     if d.get("kind") == "racket":
         from tennis.spec.racket_shot import racket_from_dict
 
@@ -64,8 +69,9 @@ def spec_from_dict(d: dict):
 
 def spec_to_dict(spec) -> dict:
     """The full, normalised dict (every default filled in); round-trips through spec_from_dict."""
-    d = dataclasses.asdict(spec)
-    return d
+    if hasattr(spec, "to_dict"):
+        return spec.to_dict()
+    return dataclasses.asdict(spec)
 
 
 def spec_hash(spec) -> str:
