@@ -129,17 +129,9 @@ def cmd_calibrate_ball(a) -> int:
 
 
 def cmd_demo(a) -> int:
-    import tennis
+    from tennis.demo import run_demo
 
-    spec = tennis.spec_from_dict({"speed": 30.0})
-    r = tennis.run(spec, threads=a.threads)
-    print("Default ball, 30 m/s perpendicular onto a hard court:")
-    print(_table([r.summary]))
-    out = Path(a.out)
-    out.mkdir(parents=True, exist_ok=True)
-    r.plot(out / "demo.png")
-    _atomic_write(out / "demo.json", json.dumps(r.summary, indent=2))
-    print(f"plot: {out / 'demo.png'}")
+    run_demo(a.out, threads=a.threads, mesh=a.mesh)
     return 0
 
 
@@ -151,12 +143,30 @@ FRAME_KEYS = ("racket_com_velocity", "racket_angular_velocity", "frame_deflectio
               "handle_vibration", "modal_participation", "estimate")
 
 
+#: the racket-frame shot flags and their defaults; a swing sets these itself
+_SHOT_DEFAULTS = {"speed": 30.0, "angle": 0.0, "tilt": 0.0, "spin": 0.0}
+#: swing flags [court frame] and their swing-table fields
+_SWING_FLAGS = {"racket_velocity": "racket_velocity", "racket_omega": "racket_angular_velocity",
+                "face_angle": "face_angle", "long_axis_angle": "long_axis_angle", "ball_velocity": "ball_velocity",
+                "ball_topspin": "ball_topspin_rpm", "ball_sidespin": "ball_sidespin_rpm"}
+
+
 def _racket_spec(a) -> dict:
     from tennis.spec.strings import tension_newtons
 
-    d = {"kind": "racket", "mount": a.mount, "speed": a.speed, "angle": a.angle, "tilt": a.tilt, "spin": a.spin, "at": a.at,
-         "string": a.string, "pattern": a.pattern, "mesh": a.mesh, "racket": a.racket, "modes": a.modes,
-         "hand_torque": a.hand_torque}
+    swing = {field: getattr(a, flag) for flag, field in _SWING_FLAGS.items() if getattr(a, flag) is not None}
+    d = {"kind": "racket", "at": a.at, "string": a.string, "pattern": a.pattern, "mesh": a.mesh, "racket": a.racket,
+         "modes": a.modes, "hand_torque": a.hand_torque}
+    if swing:
+        if "ball_velocity" not in swing:
+            raise SpecError("--ball-velocity: a swing needs the ball's court-frame velocity vx,vy,vz in m/s")
+        given = [f"--{k}" for k in _SHOT_DEFAULTS if getattr(a, k) is not None]
+        if given:
+            raise SpecError(f"{', '.join(given)}: set by the swing (the ball's motion relative to the racket); leave out")
+        d.update(mount=a.mount or "hand", swing=swing)
+    else:
+        d.update(mount=a.mount or "head-clamped", **{k: v if getattr(a, k) is None else getattr(a, k)
+                                                      for k, v in _SHOT_DEFAULTS.items()})
     if a.frame_modulus is not None:
         d["frame_youngs_modulus"] = a.frame_modulus
     if a.tension is not None:
@@ -172,7 +182,7 @@ def cmd_racket(a) -> int:
     s = r.summary
     out = {k: s[k] for k in RACKET_KEYS}
     out["inbound"] = s["inbound"]
-    for k in FRAME_KEYS:
+    for k in FRAME_KEYS + ("court",):
         if k in s:
             out[k] = s[k]
     out["steps"] = s["steps"]
@@ -189,8 +199,9 @@ def cmd_racket(a) -> int:
 
 def cmd_run(a) -> int:
     """Run a complete TOML shot spec: kind = "ball-surface" (default) or "racket", any
-    field of the CLI (speed [m/s], angle [deg], spin [rad/s], at "x,y" [m], mount, racket,
-    tension [N], ...) and a [ball] table."""
+    field of the CLI (speed [m/s], angle [deg], tilt [deg], spin [rad/s], at "x,y" [m], mount,
+    racket, tension [N], ...), a [ball] table, and for a racket swung in the court frame a
+    [swing] table (tennis.court.Swing) in place of speed, angle, tilt and spin."""
     import tomllib
 
     import tennis
@@ -207,7 +218,7 @@ def cmd_run(a) -> int:
     s = r.summary
     if getattr(spec, "kind", "ball-surface") == "racket":
         out = {k: s[k] for k in RACKET_KEYS if k in s}
-        out.update({k: s[k] for k in FRAME_KEYS if k in s})
+        out.update({k: s[k] for k in FRAME_KEYS + ("court",) if k in s})
         out.update({k: s[k] for k in ("inbound", "steps", "wall_time_s", "threads", "pass_seconds")})
     else:
         out = _json_summary(s)
@@ -279,20 +290,32 @@ def build_parser() -> argparse.ArgumentParser:
     q.set_defaults(func=cmd_run)
 
     q = sub.add_parser("racket", help="ball on a racket: free, hand-held, handle- or head-clamped, or a string-bed on fixed ends")
-    q.add_argument("--mount", default="head-clamped",
-                   help="head-clamped (rigid frame, 289 N), stringbed (fixed ends, 150 N), free (suspended racket: "
-                        "rigid body + modes), handle-clamped, hand (grip springs and dampers)")
+    q.add_argument("--mount", default=None,
+                   help="head-clamped (rigid frame, 289 N; the default), stringbed (fixed ends, 150 N), free (suspended "
+                        "racket: rigid body + modes), handle-clamped, hand (grip springs and dampers; the default of a swing)")
     q.add_argument("--racket", default="itf-carbon", help="racket preset or TOML file (free, handle-clamped, hand mounts)")
     q.add_argument("--frame-modulus", type=float, default=None, help="apparent frame Young's modulus [Pa], e.g. 7e10")
     q.add_argument("--modes", type=int, default=8, help="elastic frame modes kept, 0..30")
     q.add_argument("--hand-torque", type=float, default=0.0, help="resistive wrist torque [N m] (hand mount), 0..50")
-    q.add_argument("--speed", type=float, default=30.0, help="inbound speed [m/s] (0, 80]")
-    q.add_argument("--angle", type=float, default=0.0, help="inbound angle from the bed normal [deg] [0, 85)")
-    q.add_argument("--tilt", type=float, default=0.0,
-                   help="turn of the plane of incidence about the bed normal [deg] (-90, 90); + turns the travel "
-                        "from -x towards the throat (-y)")
-    q.add_argument("--spin", type=float, default=0.0, help="inbound spin [rad/s], + = topspin, backspin B is -B")
+    q.add_argument("--speed", type=float, default=None, help="inbound speed [m/s] (0, 80], default 30")
+    q.add_argument("--angle", type=float, default=None, help="inbound angle from the bed normal [deg] [0, 85), default 0")
+    q.add_argument("--tilt", type=float, default=None,
+                   help="turn of the plane of incidence about the bed normal [deg] (-90, 90), default 0; + turns the "
+                        "travel from -x towards the throat (-y)")
+    q.add_argument("--spin", type=float, default=None, help="inbound spin [rad/s], + = topspin, backspin B is -B; default 0")
     q.add_argument("--at", default="0,0", help="impact point x,y [m] in the racket frame, e.g. 0.029,-0.017")
+    g = q.add_argument_group("swing", "a racket swung in the court frame (x towards the opponent, z up; see "
+                                      "tennis.court): give --ball-velocity and any of the rest instead of --speed, "
+                                      "--angle, --tilt, --spin; write a vector that starts with a minus as "
+                                      "--ball-velocity=-19.8,0,-2.8")
+    g.add_argument("--racket-velocity", default=None, help="racket centre-of-mass velocity vx,vy,vz [m/s], default 20,0,6")
+    g.add_argument("--racket-omega", default=None, help="racket angular velocity wx,wy,wz [rad/s], default 0,0,0")
+    g.add_argument("--face-angle", type=float, default=None,
+                   help="face tilt from vertical about the court y axis [deg] (-90, 90), + = closed (face down)")
+    g.add_argument("--long-axis-angle", type=float, default=None, help="racket tip above the horizontal [deg] (-90, 90)")
+    g.add_argument("--ball-velocity", default=None, help="ball velocity before impact vx,vy,vz [m/s], e.g. -19.8,0,-2.8")
+    g.add_argument("--ball-topspin", type=float, default=None, help="ball topspin before impact [rpm] (from the bounce)")
+    g.add_argument("--ball-sidespin", type=float, default=None, help="ball sidespin before impact [rpm], + counter-clockwise from above")
     bed_options(q)
     q.add_argument("--mesh", default="default", help=f"ball mesh: {', '.join(MESH_PRESETS)}")
     q.add_argument("--threads", type=int, default=0, help="core threads (0 = all cores)")
@@ -320,8 +343,9 @@ def build_parser() -> argparse.ArgumentParser:
     q.add_argument("--json", action="store_true", help="print JSON")
     q.set_defaults(func=cmd_calibrate_ball)
 
-    q = sub.add_parser("demo", help="the demo shot: print a table, write a PNG")
-    q.add_argument("--out", default="out/demo", help="folder for the plot")
+    q = sub.add_parser("demo", help="the demo shot, a topspin forehand in the court frame: print a table, write PNGs")
+    q.add_argument("--out", default="out/demo", help="folder for the plots and demo.json")
+    q.add_argument("--mesh", default="default", help=f"ball mesh: {', '.join(MESH_PRESETS)}")
     q.add_argument("--threads", type=int, default=0, help="core threads (0 = all cores)")
     q.set_defaults(func=cmd_demo)
 
