@@ -116,3 +116,12 @@ def test_bad_swing_in_toml_exits_2(tmp_path):
     p = subprocess.run([sys.executable, "-m", "tennis.cli", "run", str(path)], capture_output=True, text=True)
     assert p.returncode == 2 and "Traceback" not in p.stderr
     assert "swing.face_angle" in p.stderr and "deg" in p.stderr
+
+
+def test_swing_shot_round_trips_through_its_dict(tennis):
+    spec = tennis.spec_from_dict({**AT_REST, "mount": "hand", "swing": FOREHAND})
+    d = tennis.spec_to_dict(spec)
+    assert "speed" not in d and d["swing"]["face_angle"] == 4.0
+    again = tennis.spec_from_dict(d)
+    assert again == spec and tennis.spec_hash(again) == tennis.spec_hash(spec)
+    assert spec.shot.ball.mesh == "coarse" and spec.shot.mount == "hand"

@@ -45,7 +45,7 @@ def table(s: dict) -> str:
     rows = [
         ("ball speed in", "m/s", f"{i['speed']:.2f}", f"{ci['ball_speed']:.2f}"),
         ("ball direction in", "deg", f"{i['angle_deg']:.1f} from the normal", f"{ci['launch_angle_deg']:.1f} above horizontal"),
-        ("ball topspin in", "rpm", f"{i['spin'] / RPM:.0f}", f"{ci['topspin_rpm']:.0f}"),
+        ("ball topspin in", "rpm", f"{i['spin'] / RPM:.0f} (- = backspin on the bed)", f"{ci['topspin_rpm']:.0f}"),
         ("ball speed out", "m/s", f"{s['rebound_speed']:.2f}", f"{c['ball_speed']:.2f}"),
         ("ball direction out", "deg", f"{s['rebound_angle_deg']:.1f} from the normal",
          f"{c['launch_angle_deg']:.1f} above horizontal, {c['direction_deg']:.1f} left"),

@@ -73,7 +73,7 @@ def plot_ball_path(result, path) -> None:
            title=f"out {c['ball_speed']:.1f} m/s at {c['launch_angle_deg']:.1f} deg, topspin {c['topspin_rpm']:.0f} rpm")
     ax.legend(fontsize=8, loc="lower right")
     fig.tight_layout()
-    fig.savefig(path, dpi=110)
+    fig.savefig(path, dpi=110, bbox_inches="tight")
     plt.close(fig)
 
 
