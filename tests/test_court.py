@@ -110,6 +110,11 @@ def test_bad_swing_is_one_line(tennis, swing, extra, words):
     assert "\n" not in msg and all(w in msg for w in words), msg
 
 
+def test_swing_that_is_not_a_table_is_one_line(tennis):
+    with pytest.raises(SpecError, match="swing = 'fast': expected a table"):
+        tennis.spec_from_dict({**AT_REST, "swing": "fast"})
+
+
 def test_bad_swing_in_toml_exits_2(tmp_path):
     path = tmp_path / "shot.toml"
     path.write_text('kind = "racket"\nmesh = "coarse"\n[swing]\nface_angle = 120.0\n')

@@ -242,7 +242,10 @@ def swing_shot_from_dict(d: dict) -> SwingShot:
     from tennis.spec.racket_shot import racket_from_dict
 
     d = dict(d)
-    swing = swing_from_dict(d.pop("swing") or {})
+    table = d.pop("swing") or {}
+    if not isinstance(table, dict):
+        raise SpecError(f"swing = {table!r}: expected a table of swing fields (racket_velocity [m/s], ...)")
+    swing = swing_from_dict(table)
     given = [k for k in _DERIVED if k in d]
     if given:
         raise SpecError(f"{', '.join(given)}: set by the [swing] table (the ball's motion relative to the racket); leave out")

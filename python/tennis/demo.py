@@ -62,7 +62,7 @@ def table(s: dict) -> str:
         ("peak force", "N", f"{s['peak_force_n']:.0f}", ""),
         ("bed / frame deflection", "mm", f"{s['bed_deflection_mm']:.1f} / {s['frame_deflection_mm']:.2f}", ""),
     ]
-    head = f"{'':<26}{'':>7}  {'racket frame (rel. impact point)':<36}court frame (x to the opponent, z up)"
+    head = f"{'':<26}{'':>7}  {'racket axes (ball: rel. impact pt)':<36}court frame (x to the opponent, z up)"
     lines = [head] + [f"{name:<26}{'[' + unit + ']':>7}  {a:<36}{b}" for name, unit, a, b in rows]
     lines.append(f"rigid-body estimate: effective mass {e['effective_mass_kg']:.3f} kg, ball-on-bed COR {e['ball_cor']:.2f} "
                  f"assumed ({e['model']})")
