@@ -54,7 +54,7 @@ def test_bad_swing_flags_exit_2_with_one_line(args, words):
 def test_demo_prints_both_frames_and_writes_the_plots(capsys, tmp_path):
     assert main(["demo", "--mesh", "coarse", "--out", str(tmp_path), "--threads", "2"]) == 0
     text = capsys.readouterr().out
-    assert "racket frame" in text and "court frame" in text and "estimate" in text
+    assert "racket axes" in text and "court frame" in text and "estimate" in text
     for name in ("force.png", "ball_path.png", "frame_deflection.png"):
         assert (tmp_path / name).stat().st_size > 10_000, name
     s = json.loads((tmp_path / "demo.json").read_text())
