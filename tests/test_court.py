@@ -130,3 +130,21 @@ def test_swing_shot_round_trips_through_its_dict(tennis):
     again = tennis.spec_from_dict(d)
     assert again == spec and tennis.spec_hash(again) == tennis.spec_hash(spec)
     assert spec.shot.ball.mesh == "coarse" and spec.shot.mount == "hand"
+
+
+def test_translating_racket_is_the_racket_at_rest_seen_from_it(tennis):
+    # no rotation: the swing seen from the impact point is the racket-frame shot of the relative velocity
+    swing = {"racket_velocity": [10.0, 0.0, 3.0], "ball_velocity": [-15.0, 0.0, -1.5], "ball_topspin": 100.0}
+    moving = tennis.run(tennis.spec_from_dict({**AT_REST, "swing": swing}), threads=2)
+    rel = moving.summary["inbound"]
+    still = tennis.run(tennis.spec_from_dict({**AT_REST, "speed": rel["speed"], "angle": rel["angle_deg"],
+                                              "spin": rel["spin"]}), threads=2)
+    assert rel["speed"] == pytest.approx(math.hypot(25.0, 4.5)) and rel["spin"] == pytest.approx(-100.0)
+    a, b = still.summary, moving.summary
+    for key in ("rebound_speed", "cor", "rebound_spin", "bed_deflection_mm", "frame_deflection_mm"):
+        assert b[key] == pytest.approx(a[key], rel=2e-3), key
+    assert b["rebound_angle_deg"] == pytest.approx(a["rebound_angle_deg"], abs=0.1)
+    # contact time is read off the output samples, 0.01 ms apart
+    assert b["contact_time_ms"] == pytest.approx(a["contact_time_ms"], abs=0.021)
+    v_after = np.array(b["racket_com_velocity"]) - np.array(b["inbound"]["point_velocity"])
+    assert v_after == pytest.approx(np.array(a["racket_com_velocity"]), abs=2e-3 * np.linalg.norm(a["racket_com_velocity"]))
