@@ -6,11 +6,12 @@
     print(result.summary["rebound_speed"])
 """
 
+from tennis.court import Swing, SwingShot
 from tennis.errors import SimulationError, SpecError
 from tennis.results import Result
 from tennis.run import run
 from tennis.spec import BallSpec, BallSurfaceShot, RacketShot, StringBedSpec, spec_from_dict, spec_hash, spec_to_dict
 
-__all__ = ["BallSpec", "BallSurfaceShot", "RacketShot", "Result", "SimulationError", "SpecError", "StringBedSpec", "run",
-           "spec_from_dict", "spec_hash", "spec_to_dict"]
+__all__ = ["BallSpec", "BallSurfaceShot", "RacketShot", "Result", "SimulationError", "SpecError", "StringBedSpec", "Swing",
+           "SwingShot", "run", "spec_from_dict", "spec_hash", "spec_to_dict"]
 __version__ = "0.1.0"
