@@ -141,6 +141,18 @@ def test_hand_mount_dissipates_in_the_grip(shots):
     assert abs(s["rebound_speed"] / shots["free"].summary["rebound_speed"] - 1) < 0.05
 
 
+def test_no_ring_down_leaves_the_impact_alone(tennis, shots):
+    """vibration_time = 0 skips the strung frame's ring-down: the impact's figures are
+    the same bits, and the tail's frequency and decay are not reported."""
+    spec = tennis.spec_from_dict({**SHOT, "mount": "free", "vibration_time": 0.0})
+    s, full = tennis.run(spec).summary, shots["free"].summary
+    for key in ("rebound_speed", "rebound_spin", "rebound_angle_deg", "steps", "frame_deflection_mm"):
+        assert s[key] == full[key], key
+    assert "tail_steps" not in s and full["tail_steps"] > 0
+    assert s["handle_vibration"]["dominant_frequency_hz"] is None and s["handle_vibration"]["tail_s"] == 0.0
+    assert full["handle_vibration"]["tail_s"] == pytest.approx(0.02, rel=0.01)
+
+
 def test_cli_free_racket_json():
     p = subprocess.run([sys.executable, "-m", "tennis.cli", "racket", "--mount", "free", "--racket", "itf-carbon",
                         "--speed", "28", "--angle", "23", "--spin", "-200", "--at", "0.015,0.008", "--mesh", "coarse",
@@ -159,6 +171,7 @@ def test_cli_free_racket_json():
     (["--mount", "hand", "--hand-torque", "99"], ["hand_torque", "N m"]),
     (["--mount", "free", "--modes", "99"], ["modes", "0..30"]),
     (["--mount", "free", "--frame-modulus", "5"], ["frame_youngs_modulus", "Pa"]),
+    (["--mount", "free", "--vibration-time", "1"], ["vibration_time", "0.2", " s"]),
 ])
 def test_frame_cli_errors_exit_2_naming_the_field(args, words):
     p = subprocess.run([sys.executable, "-m", "tennis.cli", "racket", *args], capture_output=True, text=True)

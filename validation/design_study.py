@@ -41,7 +41,9 @@ def study_dict(mesh: str = "default") -> dict:
     return {
         "study": {"name": "design study", "outputs": list(OUTPUTS)},
         "base": {"kind": "racket", "mount": "free", "speed": sc["speed"], "angle": sc["angle"],
-                 "spin": -sc["backspin"], "mesh": mesh},
+                 "spin": -sc["backspin"], "mesh": mesh,
+                 # the study reports no handle vibration: no ring-down after the ball has left
+                 "vibration_time": 0.0},
         "axes": {"racket": list(sc["variants"]), "at": [f"{x:.3f},{y:.3f}" for x, y in zip(sc["x"], sc["y"])]},
     }
 

@@ -52,7 +52,9 @@ def study_dict(mesh: str = "default", shots=None) -> dict:
     return {
         "study": {"name": "player shots", "outputs": list(OUTPUTS)},
         "base": {"kind": "racket", "mount": "free", "racket": "itf-carbon",
-                 "frame_youngs_modulus": sc["frame_youngs_modulus"], "tension": 289.0, "mesh": mesh},
+                 "frame_youngs_modulus": sc["frame_youngs_modulus"], "tension": 289.0, "mesh": mesh,
+                 # the study reports no handle vibration: no ring-down after the ball has left
+                 "vibration_time": 0.0},
         "axes": {"speed": sc["speed"], "angle": sc["angle"], "spin": [-b for b in sc["backspin"]],
                  "tilt": sc["racket_tilt"],
                  "at": [f"{x / 1e3:.4f},{y / 1e3:.4f}" for x, y in zip(sc["x_adjusted_mm"], sc["y_mm"])]},

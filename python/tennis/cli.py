@@ -156,7 +156,7 @@ def _racket_spec(a) -> dict:
 
     swing = {field: getattr(a, flag) for flag, field in _SWING_FLAGS.items() if getattr(a, flag) is not None}
     d = {"kind": "racket", "at": a.at, "string": a.string, "pattern": a.pattern, "mesh": a.mesh, "racket": a.racket,
-         "modes": a.modes, "hand_torque": a.hand_torque}
+         "modes": a.modes, "hand_torque": a.hand_torque, "vibration_time": a.vibration_time}
     if swing:
         if "ball_velocity" not in swing:
             raise SpecError("--ball-velocity: a swing needs the ball's court-frame velocity vx,vy,vz in m/s")
@@ -297,6 +297,9 @@ def build_parser() -> argparse.ArgumentParser:
     q.add_argument("--frame-modulus", type=float, default=None, help="apparent frame Young's modulus [Pa], e.g. 7e10")
     q.add_argument("--modes", type=int, default=8, help="elastic frame modes kept, 0..30")
     q.add_argument("--hand-torque", type=float, default=0.0, help="resistive wrist torque [N m] (hand mount), 0..50")
+    q.add_argument("--vibration-time", type=float, default=0.02,
+                   help="ring-down of the strung frame after the ball has left [s], 0..0.2, for the handle "
+                        "vibration's frequency and decay (frame mounts; 0 = none)")
     q.add_argument("--speed", type=float, default=None, help="inbound speed [m/s] (0, 80], default 30")
     q.add_argument("--angle", type=float, default=None, help="inbound angle from the bed normal [deg] [0, 85), default 0")
     q.add_argument("--tilt", type=float, default=None,

@@ -131,9 +131,10 @@ MOVING_MOUNTS = ("free", "hand")
 
 
 def run_racket(spec: RacketShot, *, threads: int = 0, end_time: float = 0.02, use_cache: bool = True,
-               tail_time: float = VIBRATION_TAIL, motion: RacketMotion | None = None) -> Result:
+               tail_time: float | None = None, motion: RacketMotion | None = None) -> Result:
     """Simulate ``spec``; raises tennis.SimulationError with a diagnosis if the run diverges. Frame mounts
-    then run the strung frame on alone for ``tail_time`` [s] (0: no tail) for the handle vibration.
+    then run the strung frame on alone for ``tail_time`` [s] (None: the spec's vibration_time; 0: no
+    tail) for the handle vibration.
     ``motion``: a swing's starting motion (free and hand mounts): the racket, its strings and the ball
     start with it, and the racket-frame figures are taken relative to the impact point's starting velocity."""
     if motion is not None and spec.mount not in MOVING_MOUNTS:
@@ -158,7 +159,9 @@ def run_racket(spec: RacketShot, *, threads: int = 0, end_time: float = 0.02, us
     summary = racket_summary(h, spec, point_v=point_v)
     tail = None
     if frame is not None:
-        tail = run_tail(spec, bed, frame, h, n_ball, threads=threads) if tail_time > 0 and len(frame.mode_frequency) else None
+        tail_time = spec.vibration_time if tail_time is None else tail_time
+        tail = (run_tail(spec, bed, frame, h, n_ball, threads=threads, tail_time=tail_time)
+                if tail_time > 0 and len(frame.mode_frequency) else None)
         summary.update(frame_summary(h, frame, spec.at, tail))
         if tail is not None:
             summary["tail_steps"] = int(tail["steps"])

@@ -47,7 +47,10 @@ class RacketShot:
     impact point (x, y) [m] inside the bed; tension: per string [N], 50..450 (None =
     the mount's default: 289 N head-clamped, 150 N stringbed); string, pattern,
     main_x, cross_y, element_length: see StringBedSpec; string_friction: string-string
-    coefficient [-]; ball_string_friction: ball-string coefficient [-], 0..2; ball: BallSpec.
+    coefficient [-]; ball_string_friction: ball-string coefficient [-], 0..2; vibration_time:
+    how long the strung frame runs on alone after the ball has left [s], 0..0.2, for the
+    handle vibration's frequency and decay (frame mounts; 0 = no ring-down: only the
+    in-contact vibration figures are reported); ball: BallSpec.
     """
 
     mount: str = "head-clamped"
@@ -70,6 +73,7 @@ class RacketShot:
     element_length: float = 0.008
     string_friction: float = STRING_STRING_FRICTION
     ball_string_friction: float = BALL_STRING_FRICTION
+    vibration_time: float = 0.02
     ball: BallSpec = field(default_factory=BallSpec)
     kind: str = "racket"
 
@@ -82,6 +86,7 @@ class RacketShot:
         object.__setattr__(self, "spin", check_range("spin", self.spin, -1500.0, 1500.0, "rad/s"))
         object.__setattr__(self, "ball_string_friction",
                            check_range("ball_string_friction", self.ball_string_friction, 0.0, 2.0, "(dimensionless)"))
+        object.__setattr__(self, "vibration_time", check_range("vibration_time", self.vibration_time, 0.0, 0.2, "s"))
         if self.frame_youngs_modulus is not None:
             object.__setattr__(self, "frame_youngs_modulus",
                                check_range("frame_youngs_modulus", self.frame_youngs_modulus, 1e9, 3e11, "Pa"))

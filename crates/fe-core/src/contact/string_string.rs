@@ -78,11 +78,23 @@ pub struct StringContactState {
     pub history: TangentialHistory,
     /// Friction energy dissipated so far [J].
     pub dissipated: f64,
+    /// Candidate indices grouped by (main, cross) pair of strings, in key order and
+    /// by element within a group; `group_start` bounds each group. Built with the
+    /// candidates, so a step picks each pair's closest segments without a sort.
+    pub group_candidates: Vec<u32>,
+    pub group_start: Vec<u32>,
 }
 
 impl StringContactState {
     pub fn new(sc: &StringContact) -> Self {
-        Self { candidates: Candidates::with_capacity(8 * sc.main_elements.len().max(1)), verlet: Verlet::default(), history: TangentialHistory::default(), dissipated: 0.0 }
+        Self {
+            candidates: Candidates::with_capacity(8 * sc.main_elements.len().max(1)),
+            verlet: Verlet::default(),
+            history: TangentialHistory::default(),
+            dissipated: 0.0,
+            group_candidates: Vec::new(),
+            group_start: Vec::new(),
+        }
     }
 }
 
@@ -98,6 +110,25 @@ fn rebuild(cables: &Cables, sc: &StringContact, st: &mut StringContactState, x: 
     };
     st.candidates.search(&boxes(&sc.cross_elements), &boxes(&sc.main_elements), |_, _| true);
     st.verlet.built(x, cable_nodes(cables));
+    let pairs = &st.candidates.pairs;
+    let elements = |c: u32| {
+        let [q, p] = pairs[c as usize];
+        (sc.main_elements[q as usize] as usize, sc.cross_elements[p as usize] as usize)
+    };
+    let pair_key = |c: u32| {
+        let (m, x) = elements(c);
+        key(cables.cable_string[m], cables.cable_string[x])
+    };
+    let mut order: Vec<u32> = (0..pairs.len() as u32).collect();
+    order.sort_unstable_by_key(|&c| (pair_key(c), elements(c)));
+    st.group_start.clear();
+    for (i, &c) in order.iter().enumerate() {
+        if i == 0 || pair_key(c) != pair_key(order[i - 1]) {
+            st.group_start.push(i as u32);
+        }
+    }
+    st.group_start.push(order.len() as u32);
+    st.group_candidates = order;
 }
 
 fn cable_nodes(cables: &Cables) -> impl Iterator<Item = usize> + '_ {
@@ -128,23 +159,34 @@ pub fn string_string_forces(
     if st.verlet.stale(x, cable_nodes(cables), sc.skin) {
         rebuild(cables, sc, st, x);
     }
-    let mut crossings: Vec<Crossing> = st
-        .candidates
-        .pairs
-        .iter()
-        .map(|&[q, p]| {
-            let (m, c) = (sc.main_elements[q as usize] as usize, sc.cross_elements[p as usize] as usize);
-            let [a0, a1] = cables.cable_nodes[m].map(|i| x[i as usize]);
-            let [b0, b1] = cables.cable_nodes[c].map(|i| x[i as usize]);
-            let (s, t) = segment_segment(a0, a1, b0, b1);
-            let d = (a0 + (a1 - a0) * s - b0 - (b1 - b0) * t).norm();
-            Crossing { key: key(cables.cable_string[m], cables.cable_string[c]), distance: d, main: m, cross: c, s, t }
+    // the closest segments of each pair of strings: the least (distance, main,
+    // cross) of its group, the pair that a sort of every candidate by (key,
+    // distance, main, cross) and a dedup by key would keep, without the sort
+    let candidate = |c: u32| {
+        let [q, p] = st.candidates.pairs[c as usize];
+        let (m, c) = (sc.main_elements[q as usize] as usize, sc.cross_elements[p as usize] as usize);
+        let [a0, a1] = cables.cable_nodes[m].map(|i| x[i as usize]);
+        let [b0, b1] = cables.cable_nodes[c].map(|i| x[i as usize]);
+        let (s, t) = segment_segment(a0, a1, b0, b1);
+        let d = (a0 + (a1 - a0) * s - b0 - (b1 - b0) * t).norm();
+        Crossing { key: key(cables.cable_string[m], cables.cable_string[c]), distance: d, main: m, cross: c, s, t }
+    };
+    let crossings: Vec<Crossing> = st
+        .group_start
+        .windows(2)
+        .map(|g| {
+            let members = &st.group_candidates[g[0] as usize..g[1] as usize];
+            let mut best = candidate(members[0]);
+            for &c in &members[1..] {
+                let next = candidate(c);
+                // members come by (main, cross), so a tie in distance keeps the first
+                if next.distance.total_cmp(&best.distance).is_lt() {
+                    best = next;
+                }
+            }
+            best
         })
         .collect();
-    // (main, cross) is unique per candidate, so this order is total and an unstable
-    // sort gives the same list as a stable one
-    crossings.sort_unstable_by(|a, b| a.key.cmp(&b.key).then(a.distance.total_cmp(&b.distance)).then(a.main.cmp(&b.main)).then(a.cross.cmp(&b.cross)));
-    crossings.dedup_by_key(|c| c.key);
 
     let mut t = ContactTotals::default();
     for c in &crossings {

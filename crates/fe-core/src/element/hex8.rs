@@ -49,6 +49,10 @@ pub struct HexReference {
     /// and local axis: kᵅᵢ = E·normal[α][i] + G·shear[α][i].
     pub hourglass_normal: [[f64; 3]; 4],
     pub hourglass_shear: [[f64; 3]; 4],
+    /// Length [m] of the uniform-dilatation stability limit in the reference
+    /// configuration, (2 Σₐ|Bₐ|²)^(−½): the step length of a material that works in
+    /// nominal stress.
+    pub reference_length: f64,
 }
 
 /// Hourglass history of one element, in its own axes.
@@ -157,7 +161,8 @@ impl HexReference {
                 }
             }
         }
-        Some(Self { volume, grad, hourglass, hourglass_normal, hourglass_shear })
+        let reference_length = (2.0 * grad.iter().map(|b| (Mat3::identity() * b).norm_squared()).sum::<f64>()).sqrt().recip();
+        Some(Self { volume, grad, hourglass, hourglass_normal, hourglass_shear, reference_length })
     }
 
     /// Deformation gradient F = Σ xₐ ⊗ Bₐ.

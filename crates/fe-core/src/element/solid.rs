@@ -8,6 +8,7 @@
 use rayon::prelude::*;
 
 use crate::element::hex8::HexReference;
+use crate::material::prony::PRONY_MAX_TERMS;
 use crate::material::Material;
 use crate::model::{Model, Part};
 use crate::state::HexHistory;
@@ -78,6 +79,30 @@ pub fn hex_kernel(
     opts: SolidOptions,
     force: &mut [Vec3; 8],
 ) -> Result<HexOutput, f64> {
+    hex_kernel_with(part, reference, x, v, history, opts, &prony_factors(part, opts.dt), force)
+}
+
+/// The Prony factors of a part's rubber over a step `dt` [s] (ones for a foam).
+fn prony_factors(part: &Part, dt: f64) -> [(f64, f64); PRONY_MAX_TERMS] {
+    match &part.material {
+        Material::Rubber { prony, .. } => prony.step_factors(dt),
+        Material::Foam(_) => [(1.0, 1.0); PRONY_MAX_TERMS],
+    }
+}
+
+/// [`hex_kernel`] with the step's Prony factors of the element's part
+/// (`Prony::step_factors`), which the pass evaluates once per part.
+#[allow(clippy::too_many_arguments)]
+pub fn hex_kernel_with(
+    part: &Part,
+    reference: &HexReference,
+    x: &[Vec3; 8],
+    v: &[Vec3; 8],
+    history: &mut HexHistory,
+    opts: SolidOptions,
+    prony_step: &[(f64, f64); PRONY_MAX_TERMS],
+    force: &mut [Vec3; 8],
+) -> Result<HexOutput, f64> {
     let f = reference.deformation_gradient(x);
     let j = f.determinant();
     if !(j > 0.0) {
@@ -111,7 +136,7 @@ pub fn hex_kernel(
             let strain = (f.transpose() * f - Mat3::identity()) * 0.5;
             let de = strain - history.strain;
             history.strain = strain;
-            let s_v = prony.advance(&mut history.prony, &de, opts.dt);
+            let s_v = prony.advance_with(&mut history.prony, &de, prony_step);
             tau += f * s_v * f.transpose();
         }
     }
@@ -133,7 +158,7 @@ pub fn hex_kernel(
     // element is thin, but no stiffer per unit reference length than its tangent).
     let mut step_length = length;
     if let Material::Foam(foam) = &part.material {
-        step_length = dilatational_length(reference, &Mat3::identity());
+        step_length = reference.reference_length;
         if foam.viscosity > 0.0 || foam.viscosity_quadratic > 0.0 {
             let d = (l_vel + l_vel.transpose()) * 0.5;
             let (sigma, power, eta) = foam.viscous_stress(&d);
@@ -183,18 +208,21 @@ pub fn solid_forces(
     opts: SolidOptions,
     node_force: &mut [Vec3],
 ) -> Result<(), Inverted> {
-    let failures: Vec<Option<Inverted>> = buffers
+    let part_prony: Vec<[(f64, f64); PRONY_MAX_TERMS]> = model.parts.iter().map(|p| prony_factors(p, opts.dt)).collect();
+    // the lowest-numbered inverted element, whatever the thread count
+    let failure = buffers
         .hex_force
         .par_iter_mut()
         .zip(buffers.hex_out.par_iter_mut())
         .zip(history.par_iter_mut())
         .enumerate()
-        .map(|(e, ((force, out), hist))| {
+        .filter_map(|(e, ((force, out), hist))| {
             let nodes = &model.hex_nodes[e];
             let xe: [Vec3; 8] = std::array::from_fn(|a| x[nodes[a] as usize]);
             let ve: [Vec3; 8] = std::array::from_fn(|a| v[nodes[a] as usize]);
             let part = &model.parts[model.hex_part[e] as usize];
-            match hex_kernel(part, &model.hex_ref[e], &xe, &ve, hist, opts, force) {
+            let part_index = model.hex_part[e] as usize;
+            match hex_kernel_with(part, &model.hex_ref[e], &xe, &ve, hist, opts, &part_prony[part_index], force) {
                 Ok(o) => {
                     *out = o;
                     None
@@ -202,8 +230,8 @@ pub fn solid_forces(
                 Err(j) => Some(Inverted { element: e, volume_ratio: j }),
             }
         })
-        .collect();
-    if let Some(bad) = failures.into_iter().flatten().next() {
+        .min_by_key(|bad| bad.element);
+    if let Some(bad) = failure {
         return Err(bad);
     }
     let hex_force = &buffers.hex_force;

@@ -26,16 +26,33 @@ impl Prony {
         self.g.iter().sum()
     }
 
-    /// Advance the term stresses `terms` (2nd Piola–Kirchhoff [Pa]) by the Green
-    /// strain increment `de` over `dt` [s]; returns their sum.
-    pub fn advance(&self, terms: &mut [Mat3; PRONY_MAX_TERMS], de: &Mat3, dt: f64) -> Mat3 {
-        let dev = de - Mat3::identity() * (de.trace() / 3.0);
-        let mut total = Mat3::zeros();
-        for (i, (&g, &beta)) in self.g.iter().zip(&self.beta).enumerate() {
+    /// Decay e^(−βᵢΔt) and gain (1 − e^(−βᵢΔt))/(βᵢΔt) [-] of each term over a step
+    /// `dt` [s]. They depend on the step only, so the solid pass evaluates them once
+    /// per part and step rather than once per element.
+    pub fn step_factors(&self, dt: f64) -> [(f64, f64); PRONY_MAX_TERMS] {
+        let mut factors = [(1.0, 1.0); PRONY_MAX_TERMS];
+        for (i, &beta) in self.beta.iter().enumerate() {
             let x = beta * dt;
             let decay = (-x).exp();
             // (1 − e^−x)/x → 1 for small x; the series keeps it accurate there.
             let gain = if x > 1e-6 { (1.0 - decay) / x } else { 1.0 - 0.5 * x };
+            factors[i] = (decay, gain);
+        }
+        factors
+    }
+
+    /// Advance the term stresses `terms` (2nd Piola–Kirchhoff [Pa]) by the Green
+    /// strain increment `de` over `dt` [s]; returns their sum.
+    pub fn advance(&self, terms: &mut [Mat3; PRONY_MAX_TERMS], de: &Mat3, dt: f64) -> Mat3 {
+        self.advance_with(terms, de, &self.step_factors(dt))
+    }
+
+    /// [`Prony::advance`] with the step's factors from [`Prony::step_factors`].
+    pub fn advance_with(&self, terms: &mut [Mat3; PRONY_MAX_TERMS], de: &Mat3, factors: &[(f64, f64); PRONY_MAX_TERMS]) -> Mat3 {
+        let dev = de - Mat3::identity() * (de.trace() / 3.0);
+        let mut total = Mat3::zeros();
+        for (i, &g) in self.g.iter().enumerate() {
+            let (decay, gain) = factors[i];
             terms[i] = terms[i] * decay + dev * (2.0 * g * gain);
             total += terms[i];
         }
