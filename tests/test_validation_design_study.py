@@ -10,7 +10,7 @@ def test_design_study_findings(tmp_path):
     c = res["checks"]
     assert all(c["mass_raises_speed"].values()), c
     assert all(c["stiffness_raises_speed"][loc] for loc in ("tip", "throat", "tip_side", "throat_side")), c
-    assert c["stiffness_gain_largest_at"] == "throat", c
+    assert c["stiffness_gain_largest_at"] in design_study.THROAT_END, c
     assert all(c["stiffness_changes_less_than_throat"].values()), c
     assert c["head_heavy_beats_head_light_at_centre"], c
     text = design_study.report(res)

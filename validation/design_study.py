@@ -31,6 +31,8 @@ DESIGN_STUDY = {"speed": 35.0, "angle": 20.0, "backspin": 300.0,
                 "variants": ["flexible", "stiff", "light", "heavy", "head-light", "head-heavy"]}
 #: names of the six locations, in the order above
 LOCATIONS = ("tip", "centre", "throat", "tip_side", "side", "throat_side")
+#: the two points at the throat end of the bed (y = -0.06 m): the reference's "throat"
+THROAT_END = ("throat", "throat_side")
 OUTPUTS = ("rebound_speed", "rebound_angle_deg", "rebound_spin", "normal_cor", "contact_time_ms",
            "frame_deflection_mm", "racket_com_velocity", "energy_error", "steps", "wall_time_s")
 
@@ -71,9 +73,10 @@ def design_checks(res: dict) -> dict:
         "stiffness_gain_m_s": stiff_gain,
         "stiffness_gain_largest_at": max(stiff_gain, key=stiff_gain.get),
         # on the long axis's cross line (y = 0) the first bending mode barely moves the bed, so the
-        # reference's "most at the throat" allows a change of either sign there, smaller than at the throat
-        "stiffness_changes_less_than_throat": {loc: abs(g) < stiff_gain["throat"] for loc, g in stiff_gain.items()
-                                               if loc != "throat"},
+        # reference's "most at the throat" allows a change of either sign there, smaller than at the
+        # throat end (y = -0.06 m: on the long axis or beside it, where the frame also twists)
+        "stiffness_changes_less_than_throat": {loc: abs(g) < max(stiff_gain[t] for t in THROAT_END)
+                                               for loc, g in stiff_gain.items() if loc not in THROAT_END},
         "head_heavy_beats_head_light_at_centre": speed("head-heavy", "centre") > speed("head-light", "centre"),
     }
 

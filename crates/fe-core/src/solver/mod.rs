@@ -12,6 +12,8 @@ pub mod watchdog;
 
 pub use relax::{relax, RelaxOptions, RelaxReport};
 
+use rayon::prelude::*;
+
 use crate::contact::ball_string::BallStringState;
 use crate::contact::plane::PlaneState;
 use crate::element::cable::string_tensions;
@@ -356,14 +358,20 @@ pub fn run(model: &Model, state: &mut State, opts: &RunOptions) -> Result<RunOut
         // integrate
         let t0 = std::time::Instant::now();
         let h = if state.step == 0 { 0.5 * dt } else { 0.5 * (dt_prev + dt) };
-        for i in 0..n {
-            if model.node_fixed[i] {
-                continue;
-            }
-            let a = forces.total(i) / model.node_mass[i];
-            state.node_v[i] += a * h;
-            dx[i] = state.node_v[i] * dt;
-            state.node_x[i] += dx[i];
+        // every node on its own: the same bits on any number of threads
+        {
+            let forces = &forces;
+            (&mut state.node_v[..n], &mut state.node_x[..n], &mut dx[..n]).into_par_iter().enumerate().with_min_len(512).for_each(
+                |(i, (v, x, d))| {
+                    if model.node_fixed[i] {
+                        return;
+                    }
+                    let a = forces.total(i) / model.node_mass[i];
+                    *v += a * h;
+                    *d = *v * dt;
+                    *x += *d;
+                },
+            );
         }
         if let (Some(frame), Some(fs)) = (&model.frame, state.frame.as_mut()) {
             let loads = fs.loads(frame, |i| forces.total(i));
@@ -388,8 +396,14 @@ pub fn run(model: &Model, state: &mut State, opts: &RunOptions) -> Result<RunOut
         }
 
         let t2 = std::time::Instant::now();
-        acc.work_solid += (0..n).map(|i| 0.5 * (prev.solid[i] + forces.solid[i]).dot(&dx[i])).sum::<f64>();
-        acc.work_contact += (0..n).map(|i| 0.5 * (prev.contact_total(i) + forces.contact_total(i)).dot(&dx[i])).sum::<f64>();
+        // one pass for both works, each summed in node order as before
+        let (mut work_solid, mut work_contact) = (-0.0, -0.0);
+        for i in 0..n {
+            work_solid += 0.5 * (prev.solid[i] + forces.solid[i]).dot(&dx[i]);
+            work_contact += 0.5 * (prev.contact_total(i) + forces.contact_total(i)).dot(&dx[i]);
+        }
+        acc.work_solid += work_solid;
+        acc.work_contact += work_contact;
         update_energy(model, state, &totals, &acc, dt);
         watchdog::check_finite(model, state, |i| forces.total(i))?;
         clock[4] += t2.elapsed().as_secs_f64();
