@@ -9,8 +9,6 @@
 //! stays in equilibrium when a ball is added. The normal is kept on the side it
 //! had last step, so a crossing pressed through never flips.
 
-use rayon::prelude::*;
-
 use crate::contact::broad_phase::{aabb_of, Candidates, Verlet};
 use crate::contact::closest::segment_segment;
 use crate::contact::friction::coulomb;
@@ -148,19 +146,6 @@ struct Crossing {
     t: f64,
 }
 
-/// A closed crossing's force [N] on the main's point (minus on the cross's), what
-/// it remembers, and its energies [J].
-struct Closed {
-    nodes: [usize; 4],
-    s: f64,
-    t: f64,
-    force: Vec3,
-    remembered: Remembered,
-    dissipated: f64,
-    penalty_energy: f64,
-    stick_energy: f64,
-}
-
 /// String–string contact forces [N] into `force` at positions `x` [m], with the
 /// displacement of the last step `dx` [m] for friction.
 pub fn string_string_forces(
@@ -186,11 +171,9 @@ pub fn string_string_forces(
         let d = (a0 + (a1 - a0) * s - b0 - (b1 - b0) * t).norm();
         Crossing { key: key(cables.cable_string[m], cables.cable_string[c]), distance: d, main: m, cross: c, s, t }
     };
-    // the groups are independent and collected in order: the same list on any
-    // number of threads
     let crossings: Vec<Crossing> = st
         .group_start
-        .par_windows(2)
+        .windows(2)
         .map(|g| {
             let members = &st.group_candidates[g[0] as usize..g[1] as usize];
             let mut best = candidate(members[0]);
@@ -205,63 +188,44 @@ pub fn string_string_forces(
         })
         .collect();
 
-    // each crossing's force on its own (in parallel, collected in order), then
-    // scattered and summed in crossing order: the same bits on any thread count
-    let history = &st.history;
-    let closed: Vec<Option<Closed>> = crossings
-        .par_iter()
-        .map(|c| {
-            let [i0, i1] = cables.cable_nodes[c.main].map(|i| i as usize);
-            let [j0, j1] = cables.cable_nodes[c.cross].map(|i| i as usize);
-            let p = x[i0] * (1.0 - c.s) + x[i1] * c.s;
-            let q = x[j0] * (1.0 - c.t) + x[j1] * c.t;
-            let reach = cables.radius(c.main) + cables.radius(c.cross);
-            let d = p - q;
-            let old = history.get(c.key);
-            // the normal of two round strings crossing is perpendicular to both their
-            // (smoothed) tangents; it keeps the side it had last step
-            let mut n = cables.tangent(x, c.main, c.s).cross(&cables.tangent(x, c.cross, c.t));
-            let len = n.norm();
-            n = if len > 1e-9 { n / len } else if d.norm() > 0.0 { d / d.norm() } else { old.map_or(Vec3::z(), |r| r.normal) };
-            let reference = old.map_or(d, |r| r.normal);
-            if n.dot(&reference) < 0.0 {
-                n = -n;
-            }
-            let gap = d.dot(&n) - reach;
-            if gap >= 0.0 {
-                return None;
-            }
-            let k = sc.stiffness(cables.cable_string[c.main] as usize, cables.cable_string[c.cross] as usize);
-            let fn_mag = -k * gap;
-            let rel = dx[i0] * (1.0 - c.s) + dx[i1] * c.s - dx[j0] * (1.0 - c.t) - dx[j1] * c.t;
-            let slip = rel - n * rel.dot(&n);
-            let mut spring = carried_spring(old, n);
-            let (ft, dissipated) = coulomb(&mut spring, slip, fn_mag, k, sc.friction);
-            Some(Closed {
-                nodes: [i0, i1, j0, j1],
-                s: c.s,
-                t: c.t,
-                force: n * fn_mag + ft,
-                remembered: Remembered { key: c.key, spring, normal: n },
-                dissipated,
-                penalty_energy: 0.5 * k * gap * gap,
-                stick_energy: 0.5 * k * spring.norm_squared(),
-            })
-        })
-        .collect();
     let mut t = ContactTotals::default();
-    for c in closed.into_iter().flatten() {
-        let [i0, i1, j0, j1] = c.nodes;
-        let f = c.force;
+    for c in &crossings {
+        let [i0, i1] = cables.cable_nodes[c.main].map(|i| i as usize);
+        let [j0, j1] = cables.cable_nodes[c.cross].map(|i| i as usize);
+        let p = x[i0] * (1.0 - c.s) + x[i1] * c.s;
+        let q = x[j0] * (1.0 - c.t) + x[j1] * c.t;
+        let reach = cables.radius(c.main) + cables.radius(c.cross);
+        let d = p - q;
+        let old = st.history.get(c.key);
+        // the normal of two round strings crossing is perpendicular to both their
+        // (smoothed) tangents; it keeps the side it had last step
+        let mut n = cables.tangent(x, c.main, c.s).cross(&cables.tangent(x, c.cross, c.t));
+        let len = n.norm();
+        n = if len > 1e-9 { n / len } else if d.norm() > 0.0 { d / d.norm() } else { old.map_or(Vec3::z(), |r| r.normal) };
+        let reference = old.map_or(d, |r| r.normal);
+        if n.dot(&reference) < 0.0 {
+            n = -n;
+        }
+        let gap = d.dot(&n) - reach;
+        if gap >= 0.0 {
+            continue;
+        }
+        let k = sc.stiffness(cables.cable_string[c.main] as usize, cables.cable_string[c.cross] as usize);
+        let fn_mag = -k * gap;
+        let rel = dx[i0] * (1.0 - c.s) + dx[i1] * c.s - dx[j0] * (1.0 - c.t) - dx[j1] * c.t;
+        let slip = rel - n * rel.dot(&n);
+        let mut spring = carried_spring(old, n);
+        let (ft, dissipated) = coulomb(&mut spring, slip, fn_mag, k, sc.friction);
+        let f = n * fn_mag + ft;
         force[i0] += f * (1.0 - c.s);
         force[i1] += f * c.s;
         force[j0] -= f * (1.0 - c.t);
         force[j1] -= f * c.t;
-        st.history.put(c.remembered);
-        st.dissipated += c.dissipated;
-        t.dissipated += c.dissipated;
-        t.penalty_energy += c.penalty_energy;
-        t.stick_energy += c.stick_energy;
+        st.history.put(Remembered { key: c.key, spring, normal: n });
+        st.dissipated += dissipated;
+        t.dissipated += dissipated;
+        t.penalty_energy += 0.5 * k * gap * gap;
+        t.stick_energy += 0.5 * k * spring.norm_squared();
         t.active += 1;
     }
     st.history.commit();

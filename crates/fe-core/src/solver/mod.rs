@@ -12,8 +12,6 @@ pub mod watchdog;
 
 pub use relax::{relax, RelaxOptions, RelaxReport};
 
-use rayon::prelude::*;
-
 use crate::contact::ball_string::BallStringState;
 use crate::contact::plane::PlaneState;
 use crate::element::cable::string_tensions;
@@ -358,20 +356,14 @@ pub fn run(model: &Model, state: &mut State, opts: &RunOptions) -> Result<RunOut
         // integrate
         let t0 = std::time::Instant::now();
         let h = if state.step == 0 { 0.5 * dt } else { 0.5 * (dt_prev + dt) };
-        // every node on its own: the same bits on any number of threads
-        {
-            let forces = &forces;
-            (&mut state.node_v[..n], &mut state.node_x[..n], &mut dx[..n]).into_par_iter().enumerate().with_min_len(512).for_each(
-                |(i, (v, x, d))| {
-                    if model.node_fixed[i] {
-                        return;
-                    }
-                    let a = forces.total(i) / model.node_mass[i];
-                    *v += a * h;
-                    *d = *v * dt;
-                    *x += *d;
-                },
-            );
+        for i in 0..n {
+            if model.node_fixed[i] {
+                continue;
+            }
+            let a = forces.total(i) / model.node_mass[i];
+            state.node_v[i] += a * h;
+            dx[i] = state.node_v[i] * dt;
+            state.node_x[i] += dx[i];
         }
         if let (Some(frame), Some(fs)) = (&model.frame, state.frame.as_mut()) {
             let loads = fs.loads(frame, |i| forces.total(i));
