@@ -169,7 +169,7 @@ def run_racket(spec: RacketShot, *, threads: int = 0, end_time: float = 0.02, us
             summary["tail_energy_error"] = float(tail["energy_error"])
         v_normal = spec.speed * math.cos(math.radians(spec.angle))
         summary["estimate"] = estimate(frame.racket, spec.at, inbound_speed=v_normal, ball_cor=ESTIMATE_BALL_COR,
-                                       ball_mass=float(model.node_mass[:n_ball].sum()))
+                                       ball_mass=float(model.node_mass[:n_ball].sum()), rigid=frame.modes.rigid)
         summary["estimate"]["note"] = "normal rebound speed [m/s] of a rigid free racket; ball_cor assumed"
     summary.update({
         "energy_error": float(h["energy_error"]),

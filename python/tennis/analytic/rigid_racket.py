@@ -56,10 +56,12 @@ def rebound_speed(inbound_speed: float, ball_cor: float, ball_mass: float, racke
 
 
 def estimate(spec, point, *, inbound_speed: float, ball_cor: float, ball_mass: float = 0.0577,
-             racket_speed: float = 0.0, hand_mass: float = 0.0, hand_from_butt: float = 0.07) -> dict:
+             racket_speed: float = 0.0, hand_mass: float = 0.0, hand_from_butt: float = 0.07,
+             rigid=None) -> dict:
     """The ``estimate`` block shown beside an FE answer, for RacketSpec ``spec`` hit at ``point`` = (x, y) [m]
     in the racket frame: inbound_speed [m/s], ball_cor [-] (ball on the bed, racket fixed), ball_mass [kg],
-    racket_speed [m/s] (impact point towards the ball), hand_mass [kg] at hand_from_butt [m] on the long axis."""
+    racket_speed [m/s] (impact point towards the ball), hand_mass [kg] at hand_from_butt [m] on the long axis;
+    rigid: the RigidBody of ``spec``'s frame model when the caller has it (else the model is built)."""
     from tennis.racket.model import build_model
     from tennis.racket.properties import rigid_body
 
@@ -67,7 +69,7 @@ def estimate(spec, point, *, inbound_speed: float, ball_cor: float, ball_mass: f
     check_range("ball_cor", ball_cor, 0.0, 1.0, "(dimensionless)")
     check_range("ball_mass", ball_mass, 0.01, 0.2, "kg")
     check_range("hand_mass", hand_mass, 0.0, 5.0, "kg")
-    rb = rigid_body(build_model(spec))
+    rb = rigid if rigid is not None else rigid_body(build_model(spec))
     mass, com, inertia = rb.mass, rb.com, rb.inertia
     if hand_mass > 0:
         mass, com, inertia = with_hand(mass, com, inertia, hand_mass=hand_mass,
