@@ -16,13 +16,10 @@ design_study_results.json and the study folder design_study/ (rerunning resumes 
 
 from __future__ import annotations
 
-import argparse
-import json
 import sys
 from pathlib import Path
 
-from validation.run import _atomic
-from validation.studies import run_study
+from validation.studies import run_study, study_main
 
 #: [scenario.design_study], copied so an installed checkout runs without the reference file.
 #: Locations are racket-frame impact points (x across the bed, y towards the tip) [m].
@@ -109,19 +106,7 @@ def report(res: dict) -> str:
 
 
 def main(argv=None) -> int:
-    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    p.add_argument("--mesh", default="default", help="ball mesh: coarse, default, fine")
-    p.add_argument("--workers", type=int, default=2, help="worker processes (1: serial in this process)")
-    p.add_argument("--out", default="validation/out", help="output folder")
-    a = p.parse_args(argv)
-    out = Path(a.out)
-    out.mkdir(parents=True, exist_ok=True)
-    res = run_design_study(out, a.mesh, a.workers, progress=True)
-    _atomic(out / "design_study_results.json", json.dumps(res, indent=1))
-    _atomic(out / "design_study_report.md", report(res))
-    print(report(res))
-    print(f"report: {out / 'design_study_report.md'}")
-    return 0
+    return study_main(argv, description=__doc__.splitlines()[0], name="design_study", run=run_design_study, report=report)
 
 
 if __name__ == "__main__":

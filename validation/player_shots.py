@@ -15,14 +15,11 @@ also ``python -m validation.run --only player_shots``.
 
 from __future__ import annotations
 
-import argparse
-import json
 import math
 import sys
 from pathlib import Path
 
-from validation.run import _atomic
-from validation.studies import run_study
+from validation.studies import run_study, study_main
 
 #: [scenario.player_shots], copied so an installed checkout runs without the reference file.
 PLAYER_SHOTS = {
@@ -106,19 +103,7 @@ def report(res: dict) -> str:
 
 
 def main(argv=None) -> int:
-    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    p.add_argument("--mesh", default="default", help="ball mesh: coarse, default, fine")
-    p.add_argument("--workers", type=int, default=2, help="worker processes (1: serial in this process)")
-    p.add_argument("--out", default="validation/out", help="output folder")
-    a = p.parse_args(argv)
-    out = Path(a.out)
-    out.mkdir(parents=True, exist_ok=True)
-    res = run_player_shots(out, a.mesh, a.workers, progress=True)
-    _atomic(out / "player_shots_results.json", json.dumps(res, indent=1))
-    _atomic(out / "player_shots_report.md", report(res))
-    print(report(res))
-    print(f"report: {out / 'player_shots_report.md'}")
-    return 0
+    return study_main(argv, description=__doc__.splitlines()[0], name="player_shots", run=run_player_shots, report=report)
 
 
 if __name__ == "__main__":

@@ -3,6 +3,8 @@ writes) per series, on parallel workers."""
 
 from __future__ import annotations
 
+import argparse
+import json
 from pathlib import Path
 
 
@@ -20,3 +22,25 @@ def run_study(study: dict, folder: str | Path, workers: int | None = 2, progress
     with Catalog(StudyFolder(folder).catalog_path) as catalog:
         records = catalog.runs(statuses=["done"])
     return report, records
+
+
+def study_main(argv, *, description: str, name: str, run, report) -> int:
+    """Command line of a series run as a study: ``--mesh``, ``--workers``, ``--out``; runs
+    ``run(out, mesh, workers, progress=True)`` and writes ``name``_results.json and
+    ``name``_report.md (``report(res)``) into ``--out`` atomically."""
+    from validation.run import _atomic
+
+    p = argparse.ArgumentParser(description=description)
+    p.add_argument("--mesh", default="default", help="ball mesh: coarse, default, fine")
+    p.add_argument("--workers", type=int, default=2, help="worker processes (1: serial in this process)")
+    p.add_argument("--out", default="validation/out", help="output folder")
+    a = p.parse_args(argv)
+    out = Path(a.out)
+    out.mkdir(parents=True, exist_ok=True)
+    res = run(out, a.mesh, a.workers, progress=True)
+    text = report(res)
+    _atomic(out / f"{name}_results.json", json.dumps(res, indent=1))
+    _atomic(out / f"{name}_report.md", text)
+    print(text)
+    print(f"report: {out / f'{name}_report.md'}")
+    return 0

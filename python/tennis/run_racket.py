@@ -16,7 +16,7 @@ from tennis.build.ball import build_ball, compile_ball
 from tennis.build.frame import FrameBuild, build_frame
 from tennis.build.stringbed import STRING_PENALTY_SCALE, StringBed, build_stringbed
 from tennis.errors import SpecError
-from tennis.results.frame import VIBRATION_TAIL, frame_summary
+from tennis.results.frame import frame_summary
 from tennis.results.racket import racket_summary
 from tennis.results.result import Result
 from tennis.spec.racket_shot import FRAME_MOUNTS, RacketShot, along_bed, topspin_axis, travel_direction
@@ -107,8 +107,8 @@ def launch(ball_x: np.ndarray, ball_mass: np.ndarray, bed: StringBed, spec: Rack
 TAIL_ENERGY_GROWTH = 0.25
 
 
-def run_tail(spec: RacketShot, bed: StringBed, frame: FrameBuild, h: dict, n_ball: int, *, threads: int = 0,
-             tail_time: float = VIBRATION_TAIL) -> dict:
+def run_tail(spec: RacketShot, bed: StringBed, frame: FrameBuild, h: dict, n_ball: int, *, tail_time: float,
+             threads: int = 0) -> dict:
     """Run the strung frame on alone from the end of the impact run ``h`` (the ball has left) for
     ``tail_time`` [s]: the handle's free vibration. Returns the run's dict."""
     from tennis.build.stringbed import cables_input

@@ -7,7 +7,7 @@
 - handle vibration at the hand (HAND_FROM_BUTT): the elastic acceleration along the
   bed normal, Σ φ_j q̈_j (second differences of the recorded modal coordinates),
   during the impact and over a tail run of the strung frame alone after the ball has
-  left (``tail``, VIBRATION_TAIL s): peak [m/s²], dominant frequency [Hz] (peak of the
+  left (``tail``, the shot's ``vibration_time`` s): peak [m/s²], dominant frequency [Hz] (peak of the
   tail's spectrum) and decay time [ms] (1/e time of the tail's envelope, from a
   log-linear fit of its peak per window);
 - modal participation: each mode's share of the frame's elastic (modal kinetic +
@@ -18,8 +18,7 @@ from __future__ import annotations
 
 import numpy as np
 
-#: length of the strung-frame run after the impact [s], and the window of its envelope fit [s]
-VIBRATION_TAIL = 0.02
+#: window of the tail's envelope fit [s]
 ENVELOPE_WINDOW = 0.002
 
 

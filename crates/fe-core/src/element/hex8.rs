@@ -161,7 +161,7 @@ impl HexReference {
                 }
             }
         }
-        let reference_length = (2.0 * grad.iter().map(|b| (Mat3::identity() * b).norm_squared()).sum::<f64>()).sqrt().recip();
+        let reference_length = (2.0 * grad.iter().map(|b| b.norm_squared()).sum::<f64>()).sqrt().recip();
         Some(Self { volume, grad, hourglass, hourglass_normal, hourglass_shear, reference_length })
     }
 

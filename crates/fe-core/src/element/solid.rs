@@ -220,9 +220,8 @@ pub fn solid_forces(
             let nodes = &model.hex_nodes[e];
             let xe: [Vec3; 8] = std::array::from_fn(|a| x[nodes[a] as usize]);
             let ve: [Vec3; 8] = std::array::from_fn(|a| v[nodes[a] as usize]);
-            let part = &model.parts[model.hex_part[e] as usize];
             let part_index = model.hex_part[e] as usize;
-            match hex_kernel_with(part, &model.hex_ref[e], &xe, &ve, hist, opts, &part_prony[part_index], force) {
+            match hex_kernel_with(&model.parts[part_index], &model.hex_ref[e], &xe, &ve, hist, opts, &part_prony[part_index], force) {
                 Ok(o) => {
                     *out = o;
                     None

@@ -123,8 +123,8 @@ fn free_mode_rings_at_its_frequency_and_damping_dissipates() {
     assert!(out.energy_error < 0.01, "energy error {}", out.energy_error);
 }
 
-#[test]
-fn hand_grip_takes_energy_and_holds_the_frame() {
+/// A hand mount with two modes and two grip points.
+fn hand_input() -> FrameInput {
     let mut input = frame_input(FrameMount::Hand, 2);
     input.grip = Some(Grip {
         grip_x: vec![Vec3::new(0.0, -0.25, 0.0), Vec3::new(0.0, -0.2, 0.0)],
@@ -133,6 +133,12 @@ fn hand_grip_takes_energy_and_holds_the_frame() {
         grip_damping: 5.0,
         grip_torque: 0.5,
     });
+    input
+}
+
+#[test]
+fn hand_grip_takes_energy_and_holds_the_frame() {
+    let input = hand_input();
     let m = model(Some(input), false);
     let mut s = plucked(&m);
     let out = run(&m, &mut s, &opts(4e-3)).expect("runs");
@@ -152,7 +158,6 @@ fn bad_frame_input_names_the_field() {
     assert!(e.0.contains("node 0"), "{}", e.0);
 }
 
-
 #[test]
 fn a_mode_too_fast_for_the_step_is_refused_with_its_frequency() {
     let mut input = frame_input(FrameMount::Free, 2);
@@ -166,14 +171,7 @@ fn a_mode_too_fast_for_the_step_is_refused_with_its_frequency() {
 
 #[test]
 fn swung_hand_carries_on_with_the_swing_and_the_balance_closes() {
-    let mut input = frame_input(FrameMount::Hand, 2);
-    input.grip = Some(Grip {
-        grip_x: vec![Vec3::new(0.0, -0.25, 0.0), Vec3::new(0.0, -0.2, 0.0)],
-        grip_shape: vec![vec![Vec3::new(0.0, 0.0, 0.5); 2], vec![Vec3::new(0.0, 0.0, -0.3); 2]],
-        grip_stiffness: 2e4,
-        grip_damping: 5.0,
-        grip_torque: 0.5,
-    });
+    let input = hand_input();
     let com = input.com;
     let m = model(Some(input), false);
     let (v0, w0) = (Vec3::new(3.0, 1.0, 20.0), Vec3::new(0.0, 0.0, 25.0));
