@@ -50,13 +50,14 @@ def run(spec: BallSurfaceShot, *, threads: int = 0, end_time: float = 0.02, use_
         "energy_error": float(h["energy_error"]),
         "hourglass_ratio": float(h["hourglass_ratio"]),
         "steps": int(h["steps"]),
+        "ball_steps": int(h["ball_steps"]),
         "wall_time_s": float(h["wall_time"]),
         "total_time_s": time.perf_counter() - started,
         "threads": int(h["threads"]),
         "model_revision": model_revision(),
-        # per-pass wall time [s] of the time loop, and the solid pass per element and step [ns]
+        # per-pass wall time [s] of the time loop, and the solid pass per element and ball step [ns]
         "pass_seconds": {k: float(t) for k, t in h["pass_seconds"].items()},
-        "ns_per_element_step": float(h["pass_seconds"]["solid"]) / max(1, int(h["steps"]) * len(ball.mesh.hex_nodes)) * 1e9,
+        "ns_per_element_step": float(h["pass_seconds"]["solid"]) / max(1, int(h["ball_steps"]) * len(ball.mesh.hex_nodes)) * 1e9,
         "inflated_diameter_mm": ball.inflated_diameter * 1e3,
         "inflated_gauge_pressure_kpa": ball.inflated_gauge_pressure / 1e3,
         "inbound": {"speed": spec.speed, "angle_deg": spec.angle, "spin": spec.spin},

@@ -175,6 +175,7 @@ def run_racket(spec: RacketShot, *, threads: int = 0, end_time: float = 0.02, us
         "energy_error": float(h["energy_error"]),
         "hourglass_ratio": float(h["hourglass_ratio"]),
         "steps": int(h["steps"]),
+        "ball_steps": int(h["ball_steps"]),
         "stable_step_s": float(np.median(h["dt"])),
         "string_step_s": float(bed.string_step),
         "wall_time_s": float(h["wall_time"]),

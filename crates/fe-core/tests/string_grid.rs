@@ -15,10 +15,38 @@ fn launched() -> (Model, usize, State) {
 }
 
 fn impact(threads: usize, end_time: f64) -> (State, RunOutput) {
+    impact_with(threads, &RunOptions { end_time, ..Default::default() })
+}
+
+fn impact_with(threads: usize, opts: &RunOptions) -> (State, RunOutput) {
     let (model, _, mut st) = launched();
     let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
-    let out = pool.install(|| run(&model, &mut st, &RunOptions { end_time, ..Default::default() })).expect("impact runs");
+    let out = pool.install(|| run(&model, &mut st, opts)).expect("impact runs");
     (st, out)
+}
+
+/// The ball's passes run once per window of string steps: on this grid about
+/// half as often as the steps, with the rebound velocity and spin those of the
+/// run that evaluates them at every step to within 0.5 % and 1 %, and the energy
+/// balanced as well.
+#[test]
+fn subcycled_ball_matches_the_ball_run_at_every_step() {
+    let every = RunOptions { end_time: 0.012, ball_subcycling: false, ..Default::default() };
+    let (_, plain) = impact_with(0, &every);
+    let (_, sub) = impact_with(0, &RunOptions { ball_subcycling: true, ..every });
+    assert_eq!(plain.ball_steps, plain.steps + 1);
+    assert!((sub.ball_steps as f64) < 0.8 * sub.steps as f64, "ball steps {} of {}", sub.ball_steps, sub.steps);
+    let (vp, vs) = (*plain.history.com_v.last().unwrap(), *sub.history.com_v.last().unwrap());
+    let (wp, ws) = (plain.history.omega.last().unwrap().y, sub.history.omega.last().unwrap().y);
+    println!("every step: v {vp:?} spin {wp:.2}, {} steps; subcycled: v {vs:?} spin {ws:.2}, {} of {} steps", plain.steps, sub.ball_steps, sub.steps);
+    assert!((vs - vp).norm() < 0.005 * vp.norm(), "rebound {vs:?} against {vp:?}");
+    assert!((ws - wp).abs() < 0.01 * wp.abs(), "spin {ws} against {wp}");
+    assert!(
+        sub.energy_error < 0.02 && sub.energy_error < 2.0 * plain.energy_error.max(1e-3),
+        "energy error {} against {}",
+        sub.energy_error,
+        plain.energy_error
+    );
 }
 
 #[test]

@@ -2,6 +2,10 @@
 //! gas → external loads → contacts (plane, string–string, ball–string).
 //! Each pass writes its own nodal force array so its work is accounted apart,
 //! and each is timed on its own.
+//!
+//! The ball's own passes (solid and gas) are the slow group: the run may hold
+//! them over several steps of the others (see `solver::window`), so an
+//! evaluation can leave their forces and totals as they were.
 
 use std::time::Instant;
 
@@ -43,10 +47,22 @@ impl Forces {
         self.contact[i] + self.friction[i] + self.string_contact[i] + self.ball_string[i]
     }
 
+    /// Sum of the ball's own passes (solid and gas) at node `i` [N].
+    #[inline]
+    pub fn slow_total(&self, i: usize) -> Vec3 {
+        self.solid[i] + self.gas[i]
+    }
+
+    /// Sum of every pass but the ball's own at node `i` [N].
+    #[inline]
+    pub fn fast_total(&self, i: usize) -> Vec3 {
+        self.cable[i] + self.load[i] + self.contact_total(i)
+    }
+
     /// Sum of every pass at node `i` [N].
     #[inline]
     pub fn total(&self, i: usize) -> Vec3 {
-        self.solid[i] + self.cable[i] + self.gas[i] + self.load[i] + self.contact[i] + self.friction[i] + self.string_contact[i] + self.ball_string[i]
+        self.slow_total(i) + self.fast_total(i)
     }
 }
 
@@ -81,6 +97,11 @@ pub struct PassTotals {
     /// Smallest element stable step [s] and the element that sets it.
     pub dt_element: f64,
     pub dt_element_index: StepLimiter,
+    /// Smallest stable step of the solid elements [s] (∞ without) and its element.
+    pub dt_solid: f64,
+    pub dt_solid_index: StepLimiter,
+    /// Smallest stable step of the cable elements [s] (∞ without).
+    pub dt_cable: f64,
     pub strain_energy: f64,
     pub hourglass_energy: f64,
     pub viscous_power: f64,
@@ -117,7 +138,8 @@ fn zero(v: &mut [Vec3]) {
 }
 
 /// Evaluate every pass at the state's positions. `dx` is the displacement of
-/// the step just taken [m] (friction slip), `opts.dt` its length.
+/// the step just taken [m] (friction slip), `opts.dt` the time since the solid
+/// pass last ran.
 pub fn evaluate(
     model: &Model,
     state: &mut State,
@@ -126,30 +148,54 @@ pub fn evaluate(
     dx: &[Vec3],
     opts: SolidOptions,
 ) -> Result<PassTotals, Inverted> {
-    let mut t = PassTotals { dt_element: f64::INFINITY, ..Default::default() };
+    evaluate_holding(model, state, buffers, forces, dx, opts, None)
+}
+
+/// [`evaluate`], except that with `held` (the totals of the evaluation that last
+/// ran them) the solid and gas passes do not run: their forces stay in `forces`
+/// and their totals are copied from `held`.
+pub fn evaluate_holding(
+    model: &Model,
+    state: &mut State,
+    buffers: &mut Buffers,
+    forces: &mut Forces,
+    dx: &[Vec3],
+    opts: SolidOptions,
+    held: Option<&PassTotals>,
+) -> Result<PassTotals, Inverted> {
+    let mut t = PassTotals { dt_element: f64::INFINITY, dt_solid: f64::INFINITY, dt_cable: f64::INFINITY, ..Default::default() };
     let clock = Instant::now();
-    if model.hex_count() > 0 {
-        solid_forces(model, &state.node_x, &state.node_v, &mut state.hex_history, &mut buffers.solid, opts, &mut forces.solid)?;
-    }
-    // fixed-order reductions keep the totals bit-identical for any thread count
-    for (e, o) in buffers.solid.hex_out.iter().enumerate() {
-        if o.dt < t.dt_element {
-            t.dt_element = o.dt;
-            t.dt_element_index = StepLimiter::Hex(e);
+    if let Some(h) = held {
+        (t.dt_solid, t.dt_solid_index) = (h.dt_solid, h.dt_solid_index);
+        (t.strain_energy, t.hourglass_energy, t.viscous_power) = (h.strain_energy, h.hourglass_energy, h.viscous_power);
+    } else {
+        if model.hex_count() > 0 {
+            solid_forces(model, &state.node_x, &state.node_v, &mut state.hex_history, &mut buffers.solid, opts, &mut forces.solid)?;
         }
-        t.strain_energy += o.strain_energy;
-        t.hourglass_energy += o.hourglass_energy;
-        t.viscous_power += o.viscous_power;
+        // fixed-order reductions keep the totals bit-identical for any thread count
+        for (e, o) in buffers.solid.hex_out.iter().enumerate() {
+            if o.dt < t.dt_solid {
+                t.dt_solid = o.dt;
+                t.dt_solid_index = StepLimiter::Hex(e);
+            }
+            t.strain_energy += o.strain_energy;
+            t.hourglass_energy += o.hourglass_energy;
+            t.viscous_power += o.viscous_power;
+        }
     }
+    (t.dt_element, t.dt_element_index) = (t.dt_solid, t.dt_solid_index);
     t.clock[0] = clock.elapsed().as_secs_f64();
 
     let clock = Instant::now();
     if let Some(cables) = &model.cables {
         cable_forces(cables, &state.node_x, &mut buffers.cable, &mut forces.cable);
         for (e, o) in buffers.cable.cable_out.iter().enumerate() {
-            if o.dt < t.dt_element {
-                t.dt_element = o.dt;
-                t.dt_element_index = StepLimiter::Cable(e);
+            if o.dt < t.dt_cable {
+                t.dt_cable = o.dt;
+                if o.dt < t.dt_element {
+                    t.dt_element = o.dt;
+                    t.dt_element_index = StepLimiter::Cable(e);
+                }
             }
             t.cable_energy += o.strain_energy;
         }
@@ -157,11 +203,15 @@ pub fn evaluate(
     t.clock[1] = clock.elapsed().as_secs_f64();
 
     let clock = Instant::now();
-    zero(&mut forces.gas);
-    if let Some(gas) = &model.gas {
-        let (v, p) = gas.forces(&state.node_x, &mut forces.gas);
-        t.gas_volume = v;
-        t.gas_pressure = p;
+    if let Some(h) = held {
+        (t.gas_volume, t.gas_pressure) = (h.gas_volume, h.gas_pressure);
+    } else {
+        zero(&mut forces.gas);
+        if let Some(gas) = &model.gas {
+            let (v, p) = gas.forces(&state.node_x, &mut forces.gas);
+            t.gas_volume = v;
+            t.gas_pressure = p;
+        }
     }
     zero(&mut forces.load);
     for &(i, f) in &model.node_load {

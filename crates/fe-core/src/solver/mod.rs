@@ -9,6 +9,7 @@ pub mod forces;
 pub mod relax;
 pub mod step;
 pub mod watchdog;
+pub mod window;
 
 pub use relax::{relax, RelaxOptions, RelaxReport};
 
@@ -22,7 +23,8 @@ use crate::model::Model;
 use crate::probe::{History, Sample};
 use crate::state::State;
 use crate::{Mat3, Vec3};
-use forces::{evaluate, Buffers, Forces, PassTotals};
+use forces::{evaluate, evaluate_holding, Buffers, Forces, PassTotals};
+use window::Window;
 
 /// Options of an impact run.
 #[derive(Debug, Clone, Copy)]
@@ -46,6 +48,9 @@ pub struct RunOptions {
     /// Longest step while the ball is near the strings, as a fraction of the step
     /// the ball–string stiffness is tied to [-] (see `step`).
     pub contact_step_ratio: f64,
+    /// Run the ball's passes once per window of several string steps where the
+    /// ball allows it (see `window`); false: at every step.
+    pub ball_subcycling: bool,
 }
 
 impl Default for RunOptions {
@@ -60,6 +65,7 @@ impl Default for RunOptions {
             dt_collapse_ratio: 1e-3,
             dt_growth: 0.01,
             contact_step_ratio: 0.5,
+            ball_subcycling: true,
         }
     }
 }
@@ -74,6 +80,8 @@ pub struct RunOutput {
     pub snapshot_time: f64,
     /// Steps taken.
     pub steps: usize,
+    /// Steps at which the ball's passes ran (the windows of `window`, plus the first).
+    pub ball_steps: usize,
     /// Largest |E_total − E₀| / E₀ over the run [-].
     pub energy_error: f64,
     /// Largest hourglass / internal energy ratio over the run, taken where the
@@ -146,7 +154,9 @@ fn friction_dissipated(state: &State) -> f64 {
         + state.ball_string.as_ref().map_or(0.0, |s| s.dissipated)
 }
 
-fn update_energy(model: &Model, state: &mut State, t: &PassTotals, acc: &Accounts, dt: f64) {
+/// `viscous_dt`: the time [s] over which the solid pass's viscous power was
+/// taken (the window just closed; 0 while the pass is held).
+fn update_energy(model: &Model, state: &mut State, t: &PassTotals, acc: &Accounts, viscous_dt: f64) {
     let dissipated = friction_dissipated(state);
     let external = load_work(model, &state.node_x, &acc.x_start);
     let (frame_kinetic, frame_elastic, frame_dissipated, frame_work) = match (&model.frame, &state.frame) {
@@ -159,8 +169,8 @@ fn update_energy(model: &Model, state: &mut State, t: &PassTotals, acc: &Account
     let e = &mut state.energy;
     // held and frame-driven nodes carry no kinetic energy of their own: the frame's
     // mass (its rigid body and modes) stands for theirs
-    e.kinetic = 0.5
-        * (0..model.node_count()).filter(|&i| !model.node_fixed[i]).map(|i| model.node_mass[i] * state.node_v[i].norm_squared()).sum::<f64>();
+    e.kinetic =
+        0.5 * (0..model.node_count()).filter(|&i| !model.node_fixed[i]).map(|i| model.node_mass[i] * state.node_v[i].norm_squared()).sum::<f64>();
     e.frame_kinetic = frame_kinetic;
     e.frame_elastic = frame_elastic;
     e.frame_dissipated = frame_dissipated;
@@ -168,7 +178,7 @@ fn update_energy(model: &Model, state: &mut State, t: &PassTotals, acc: &Account
     let cable = t.cable_energy - acc.cable_start;
     e.internal = -acc.work_solid - e.hourglass + cable;
     e.strain = t.strain_energy - acc.strain_start + cable;
-    e.viscous += t.viscous_power * dt;
+    e.viscous += t.viscous_power * viscous_dt;
     e.gas = model.gas.as_ref().map_or(0.0, |g| g.potential(t.gas_volume) - acc.gas_start);
     // contact energy is the work done against the contact forces (trapezoid rule,
     // like the element work), less the friction account: the penalty normals of
@@ -185,8 +195,12 @@ pub fn run(model: &Model, state: &mut State, opts: &RunOptions) -> Result<RunOut
     let n = model.node_count();
     let mut buffers = Buffers::new(model);
     let mut forces = Forces::new(n);
-    let mut prev = Forces::new(n);
     let mut dx = vec![Vec3::zeros(); n];
+    // the contact forces of the step before (trapezoid work) and, for the ball's
+    // passes, the forces and positions where they last ran (see `window`)
+    let mut contact_prev = vec![Vec3::zeros(); n];
+    let mut slow_prev = vec![Vec3::zeros(); n];
+    let mut solid_prev = vec![Vec3::zeros(); n];
     let normal = model.plane.as_ref().map_or(Vec3::z(), |p| p.normal);
     let mut clock = [0.0f64; 5];
     for &i in &model.fixed_nodes {
@@ -230,6 +244,13 @@ pub fn run(model: &Model, state: &mut State, opts: &RunOptions) -> Result<RunOut
         x_start: state.node_x.clone(),
         frame_start: state.frame.as_ref().map(|f| (f.com_x, f.rotation)),
     };
+    for i in 0..n {
+        contact_prev[i] = forces.contact_total(i);
+    }
+    let mut slow_x = state.node_x.clone();
+    let mut window = Window::default();
+    let mut window_open = true;
+    let mut ball_steps = 1;
     let tension_of = |b: &Buffers| model.cables.as_ref().map_or(vec![], |c| string_tensions(c, &b.cable.cable_out));
     let string_tension_start = tension_of(&buffers);
     let mut string_tension_peak_change = vec![0.0; string_tension_start.len()];
@@ -251,11 +272,18 @@ pub fn run(model: &Model, state: &mut State, opts: &RunOptions) -> Result<RunOut
     let mut dt_prev = 0.0;
 
     loop {
-        let mut dt_stable = opts.dt_scale * totals.dt_element;
+        let mut fast_stable = opts.dt_scale * totals.dt_cable;
         if let Some(bs) = state.ball_string.as_ref().filter(|b| b.near()) {
-            dt_stable = dt_stable.min(opts.contact_step_ratio * bs.dt_ref);
+            fast_stable = fast_stable.min(opts.contact_step_ratio * bs.dt_ref);
         }
-        let dt = step::next_step(dt_stable, dt_prev, opts.dt_growth);
+        let ball_step = opts.dt_scale * totals.dt_solid;
+        let (dt, kick) = if window_open {
+            let fast = step::next_step(fast_stable.min(ball_step), dt_prev, opts.dt_growth);
+            let kick = window.open(state.time, if opts.ball_subcycling { ball_step } else { fast }, fast);
+            (window.step, Some(kick))
+        } else {
+            (window.inner_step(fast_stable), None)
+        };
         if !(dt >= opts.dt_collapse_ratio * dt_first) {
             return Err(watchdog::limiter_error(
                 model,
@@ -360,8 +388,11 @@ pub fn run(model: &Model, state: &mut State, opts: &RunOptions) -> Result<RunOut
             if model.node_fixed[i] {
                 continue;
             }
-            let a = forces.total(i) / model.node_mass[i];
-            state.node_v[i] += a * h;
+            let mut impulse = forces.fast_total(i) * h;
+            if let Some(k) = kick {
+                impulse += forces.slow_total(i) * k.new + slow_prev[i] * k.old;
+            }
+            state.node_v[i] += impulse / model.node_mass[i];
             dx[i] = state.node_v[i] * dt;
             state.node_x[i] += dx[i];
         }
@@ -378,25 +409,45 @@ pub fn run(model: &Model, state: &mut State, opts: &RunOptions) -> Result<RunOut
         state.time += dt;
         state.step += 1;
         dt_prev = dt;
-        std::mem::swap(&mut prev, &mut forces);
+        window_open = window.ends(state.time, dt);
+        let window_length = if window_open {
+            for i in 0..n {
+                slow_prev[i] = forces.slow_total(i);
+                solid_prev[i] = forces.solid[i];
+            }
+            ball_steps += 1;
+            window.close(state.time)
+        } else {
+            0.0
+        };
         clock[4] += t0.elapsed().as_secs_f64();
 
-        totals = evaluate(model, state, &mut buffers, &mut forces, &dx, SolidOptions { dt, viscoelastic: opts.viscoelastic })
+        let solid_opts = SolidOptions { dt: window_length, viscoelastic: opts.viscoelastic };
+        totals = evaluate_holding(model, state, &mut buffers, &mut forces, &dx, solid_opts, (!window_open).then_some(&totals))
             .map_err(|b| watchdog::inverted(model, state, b))?;
         for (c, t) in clock.iter_mut().zip(totals.clock) {
             *c += t;
         }
 
         let t2 = std::time::Instant::now();
-        // one pass for both works, each summed in node order as before
-        let (mut work_solid, mut work_contact) = (-0.0, -0.0);
+        // trapezoid work of each pass over the interval it was held for: the
+        // contacts' over the step, the solid's over the window
+        let mut work_contact = -0.0;
         for i in 0..n {
-            work_solid += 0.5 * (prev.solid[i] + forces.solid[i]).dot(&dx[i]);
-            work_contact += 0.5 * (prev.contact_total(i) + forces.contact_total(i)).dot(&dx[i]);
+            let c = forces.contact_total(i);
+            work_contact += 0.5 * (contact_prev[i] + c).dot(&dx[i]);
+            contact_prev[i] = c;
         }
-        acc.work_solid += work_solid;
         acc.work_contact += work_contact;
-        update_energy(model, state, &totals, &acc, dt);
+        if window_open {
+            let mut work_solid = -0.0;
+            for i in 0..n {
+                work_solid += 0.5 * (solid_prev[i] + forces.solid[i]).dot(&(state.node_x[i] - slow_x[i]));
+            }
+            acc.work_solid += work_solid;
+            slow_x.copy_from_slice(&state.node_x);
+        }
+        update_energy(model, state, &totals, &acc, window_length);
         watchdog::check_finite(model, state, |i| forces.total(i))?;
         clock[4] += t2.elapsed().as_secs_f64();
     }
@@ -405,6 +456,7 @@ pub fn run(model: &Model, state: &mut State, opts: &RunOptions) -> Result<RunOut
         snapshot_max_deformation: snapshot,
         snapshot_time,
         steps: state.step,
+        ball_steps,
         energy_error,
         hourglass_ratio,
         pass_seconds: clock,
