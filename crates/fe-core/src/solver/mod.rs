@@ -23,6 +23,7 @@ use crate::model::Model;
 use crate::probe::{History, Sample};
 use crate::state::State;
 use crate::{Mat3, Vec3};
+use rayon::prelude::*;
 use forces::{evaluate, evaluate_holding, Buffers, Forces, PassTotals};
 use window::Window;
 
@@ -156,7 +157,8 @@ fn friction_dissipated(state: &State) -> f64 {
 
 /// `viscous_dt`: the time [s] over which the solid pass's viscous power was
 /// taken (the window just closed; 0 while the pass is held).
-fn update_energy(model: &Model, state: &mut State, t: &PassTotals, acc: &Accounts, viscous_dt: f64) {
+/// `kinetic`: the nodes' kinetic energy [J] when already summed (`node_sweep`).
+fn update_energy(model: &Model, state: &mut State, t: &PassTotals, acc: &Accounts, viscous_dt: f64, kinetic: Option<f64>) {
     let dissipated = friction_dissipated(state);
     let external = load_work(model, &state.node_x, &acc.x_start);
     let (frame_kinetic, frame_elastic, frame_dissipated, frame_work) = match (&model.frame, &state.frame) {
@@ -169,8 +171,9 @@ fn update_energy(model: &Model, state: &mut State, t: &PassTotals, acc: &Account
     let e = &mut state.energy;
     // held and frame-driven nodes carry no kinetic energy of their own: the frame's
     // mass (its rigid body and modes) stands for theirs
-    e.kinetic =
-        0.5 * (0..model.node_count()).filter(|&i| !model.node_fixed[i]).map(|i| model.node_mass[i] * state.node_v[i].norm_squared()).sum::<f64>();
+    e.kinetic = kinetic.unwrap_or_else(|| {
+        0.5 * (0..model.node_count()).filter(|&i| !model.node_fixed[i]).map(|i| model.node_mass[i] * state.node_v[i].norm_squared()).sum::<f64>()
+    });
     e.frame_kinetic = frame_kinetic;
     e.frame_elastic = frame_elastic;
     e.frame_dissipated = frame_dissipated;
@@ -187,6 +190,73 @@ fn update_energy(model: &Model, state: &mut State, t: &PassTotals, acc: &Account
     e.friction = dissipated + t.stick_energy() - acc.friction_start;
     e.contact = -acc.work_contact - e.friction;
     e.external = external + frame_work;
+}
+
+/// Nodes per parallel chunk of the node loops: the chunks, and so the order in
+/// which their sums are added, do not depend on the thread count.
+const NODE_CHUNK: usize = 512;
+
+/// What one sweep over the nodes after an evaluation sums.
+struct NodeSweep {
+    /// Trapezoid work of the contact forces over the step [J].
+    work_contact: f64,
+    /// Trapezoid work of the solid forces over the window just closed [J] (0 inside one).
+    work_solid: f64,
+    /// Kinetic energy of the free nodes [J].
+    kinetic: f64,
+    /// Every position, velocity and force is finite.
+    finite: bool,
+}
+
+/// One pass over the nodes for the works, the kinetic energy and the finite check
+/// (they read the same arrays), in fixed chunks summed in order. `contact_prev`:
+/// the contact forces of the step before, replaced by this step's; `window`: when
+/// the ball's passes just ran, their forces before and the positions where they
+/// ran before (replaced by the current ones).
+fn node_sweep(
+    model: &Model,
+    state: &State,
+    forces: &Forces,
+    dx: &[Vec3],
+    contact_prev: &mut [Vec3],
+    window: Option<(&[Vec3], &mut [Vec3])>,
+) -> NodeSweep {
+    let finite = |v: &Vec3| v.x.is_finite() && v.y.is_finite() && v.z.is_finite();
+    let chunk_sums = |start: usize, contact_prev: &mut [Vec3], slow_x: Option<&mut [Vec3]>, solid_prev: Option<&[Vec3]>| {
+        let mut sums = NodeSweep { work_contact: -0.0, work_solid: -0.0, kinetic: 0.0, finite: true };
+        let mut slow_x = slow_x;
+        for (k, prev) in contact_prev.iter_mut().enumerate() {
+            let i = start + k;
+            let c = forces.contact_total(i);
+            sums.work_contact += 0.5 * (*prev + c).dot(&dx[i]);
+            *prev = c;
+            if let (Some(xs), Some(fs)) = (slow_x.as_deref_mut(), solid_prev) {
+                sums.work_solid += 0.5 * (fs[k] + forces.solid[i]).dot(&(state.node_x[i] - xs[k]));
+                xs[k] = state.node_x[i];
+            }
+            if !model.node_fixed[i] {
+                sums.kinetic += model.node_mass[i] * state.node_v[i].norm_squared();
+            }
+            sums.finite &= finite(&state.node_x[i]) && finite(&state.node_v[i]) && finite(&forces.total(i));
+        }
+        sums
+    };
+    let parts: Vec<NodeSweep> = match window {
+        Some((solid_prev, slow_x)) => contact_prev
+            .par_chunks_mut(NODE_CHUNK)
+            .zip(slow_x.par_chunks_mut(NODE_CHUNK))
+            .zip(solid_prev.par_chunks(NODE_CHUNK))
+            .enumerate()
+            .map(|(c, ((cp, xs), fs))| chunk_sums(c * NODE_CHUNK, cp, Some(xs), Some(fs)))
+            .collect(),
+        None => contact_prev.par_chunks_mut(NODE_CHUNK).enumerate().map(|(c, cp)| chunk_sums(c * NODE_CHUNK, cp, None, None)).collect(),
+    };
+    parts.into_iter().fold(NodeSweep { work_contact: -0.0, work_solid: -0.0, kinetic: 0.0, finite: true }, |a, b| NodeSweep {
+        work_contact: a.work_contact + b.work_contact,
+        work_solid: a.work_solid + b.work_solid,
+        kinetic: a.kinetic + 0.5 * b.kinetic,
+        finite: a.finite && b.finite,
+    })
 }
 
 /// Advance `state` through an impact. The state must already be prestressed
@@ -254,7 +324,7 @@ pub fn run(model: &Model, state: &mut State, opts: &RunOptions) -> Result<RunOut
     let tension_of = |b: &Buffers| model.cables.as_ref().map_or(vec![], |c| string_tensions(c, &b.cable.cable_out));
     let string_tension_start = tension_of(&buffers);
     let mut string_tension_peak_change = vec![0.0; string_tension_start.len()];
-    update_energy(model, state, &totals, &acc, 0.0);
+    update_energy(model, state, &totals, &acc, 0.0, None);
     let energy0 = state.energy.total().abs().max(1e-12);
     let total0 = state.energy.total();
 
@@ -384,17 +454,22 @@ pub fn run(model: &Model, state: &mut State, opts: &RunOptions) -> Result<RunOut
         // integrate
         let t0 = std::time::Instant::now();
         let h = if state.step == 0 { 0.5 * dt } else { 0.5 * (dt_prev + dt) };
-        for i in 0..n {
-            if model.node_fixed[i] {
-                continue;
-            }
-            let mut impulse = forces.fast_total(i) * h;
-            if let Some(k) = kick {
-                impulse += forces.slow_total(i) * k.new + slow_prev[i] * k.old;
-            }
-            state.node_v[i] += impulse / model.node_mass[i];
-            dx[i] = state.node_v[i] * dt;
-            state.node_x[i] += dx[i];
+        {
+            let (forces, slow_prev) = (&forces, &slow_prev);
+            state.node_v.par_iter_mut().zip(state.node_x.par_iter_mut()).zip(dx.par_iter_mut()).enumerate().with_min_len(NODE_CHUNK).for_each(
+                |(i, ((v, x), d))| {
+                    if model.node_fixed[i] {
+                        return;
+                    }
+                    let mut impulse = forces.fast_total(i) * h;
+                    if let Some(k) = kick {
+                        impulse += forces.slow_total(i) * k.new + slow_prev[i] * k.old;
+                    }
+                    *v += impulse / model.node_mass[i];
+                    *d = *v * dt;
+                    *x += *d;
+                },
+            );
         }
         if let (Some(frame), Some(fs)) = (&model.frame, state.frame.as_mut()) {
             let loads = fs.loads(frame, |i| forces.total(i));
@@ -430,25 +505,13 @@ pub fn run(model: &Model, state: &mut State, opts: &RunOptions) -> Result<RunOut
         }
 
         let t2 = std::time::Instant::now();
-        // trapezoid work of each pass over the interval it was held for: the
-        // contacts' over the step, the solid's over the window
-        let mut work_contact = -0.0;
-        for i in 0..n {
-            let c = forces.contact_total(i);
-            work_contact += 0.5 * (contact_prev[i] + c).dot(&dx[i]);
-            contact_prev[i] = c;
+        let sweep = node_sweep(model, state, &forces, &dx, &mut contact_prev, window_open.then_some((&solid_prev[..], &mut slow_x[..])));
+        acc.work_contact += sweep.work_contact;
+        acc.work_solid += sweep.work_solid;
+        update_energy(model, state, &totals, &acc, window_length, Some(sweep.kinetic));
+        if !sweep.finite {
+            watchdog::check_finite(model, state, |i| forces.total(i))?;
         }
-        acc.work_contact += work_contact;
-        if window_open {
-            let mut work_solid = -0.0;
-            for i in 0..n {
-                work_solid += 0.5 * (solid_prev[i] + forces.solid[i]).dot(&(state.node_x[i] - slow_x[i]));
-            }
-            acc.work_solid += work_solid;
-            slow_x.copy_from_slice(&state.node_x);
-        }
-        update_energy(model, state, &totals, &acc, window_length);
-        watchdog::check_finite(model, state, |i| forces.total(i))?;
         clock[4] += t2.elapsed().as_secs_f64();
     }
     Ok(RunOutput {
