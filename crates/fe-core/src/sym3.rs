@@ -4,7 +4,8 @@
 //! Cauchy–Green tensor each step; an iterative QR solver spent most of the element
 //! kernel's time there. This is the non-iterative algorithm of D. Eberly, "A Robust
 //! Eigensolver for 3×3 Symmetric Matrices" (Geometric Tools, 2014): eigenvalues from
-//! the trigonometric solution of the characteristic cubic, then the eigenvector of
+//! the characteristic cubic (its best-separated root by Newton's method, the
+//! other two from the quadratic that remains), then the eigenvector of
 //! the best-separated eigenvalue from the largest cross product of two rows of
 //! A − λI, the second from the 2×2 problem on its orthogonal complement, and the
 //! third as their cross product; the eigenvalues are then refined as Rayleigh
@@ -41,14 +42,7 @@ pub fn sym_eigen(a: &Mat3) -> ([f64; 3], Mat3) {
     let c02 = a01 * a12 - b11 * a02;
     let det = (b00 * c00 - a01 * c01 + a02 * c02) / (p * p * p);
     let half_det = (0.5 * det).clamp(-1.0, 1.0);
-    let angle = half_det.acos() / 3.0;
-    // 2cos(θ + 2π/3) = −cos θ − √3 sin θ, with θ ∈ [0, π/3] so sin θ ≥ 0: one
-    // trigonometric evaluation (sin_cos) instead of two cosines
-    let (sin_a, cos_a) = angle.sin_cos();
-    let beta2 = 2.0 * cos_a;
-    let beta0 = -cos_a - 3f64.sqrt() * sin_a;
-    let beta1 = -(beta0 + beta2);
-    let eval = [q + p * beta0, q + p * beta1, q + p * beta2];
+    let eval = cubic_roots(half_det).map(|beta| q + p * beta);
     let m = Mat3::new(a00, a01, a02, a01, a11, a12, a02, a12, a22);
     // start from the eigenvalue farthest from the other two: its eigenvector is
     // the best conditioned
@@ -68,6 +62,30 @@ pub fn sym_eigen(a: &Mat3) -> ([f64; 3], Mat3) {
     // their error is quadratic in the vectors' error.
     let rayleigh = |k: usize| v[k].dot(&(m * v[k])) * scale;
     ([rayleigh(0), rayleigh(1), rayleigh(2)], vectors)
+}
+
+/// The roots, ascending, of β³ − 3β = 2h for |h| ≤ 1 (the characteristic cubic
+/// of (A − qI)/p). They are 2cos(acos(h)/3 + 2πk/3), but acos and sin_cos cost
+/// more than the rest of the solver: the root farthest from the others, r ∈
+/// [√3, 2] for h ≥ 0 (mirrored for h < 0), is a simple root where the cubic's
+/// slope 3r² − 3 ≥ 6, so a cubic fit (error below 1e-4) and two Newton steps give
+/// it to an ulp. The other two are the roots of the remaining quadratic; they lose
+/// half their digits where they coincide, as the trigonometric ones do, which the
+/// eigenvectors tolerate and the Rayleigh quotients then repair.
+fn cubic_roots(h: f64) -> [f64; 3] {
+    let s = h.abs();
+    let mut r = 1.7321326590663835 + s * (0.3306607004416917 + s * (-0.0813823948457791 + s * 0.018639367794966707));
+    for _ in 0..2 {
+        let r2 = r * r;
+        r -= (r * (r2 - 3.0) - 2.0 * s) / (3.0 * r2 - 3.0);
+    }
+    // 12 − 3r² in factored form: no cancellation as r → 2
+    let spread = 0.5 * (3.0 * (2.0 - r) * (2.0 + r)).max(0.0).sqrt();
+    if h >= 0.0 {
+        [-0.5 * r - spread, -0.5 * r + spread, r]
+    } else {
+        [-r, 0.5 * r - spread, 0.5 * r + spread]
+    }
 }
 
 fn sorted_diagonal(d: [f64; 3], scale: f64) -> ([f64; 3], Mat3) {
@@ -157,6 +175,24 @@ mod tests {
         r.sort_by(f64::total_cmp);
         for k in 0..3 {
             assert!((l[k] - r[k]).abs() < 1e-12 * scale, "eigenvalue {k}: {} vs {}", l[k], r[k]);
+        }
+    }
+
+    #[test]
+    fn cubic_roots_match_the_trigonometric_solution() {
+        for i in 0..=20000 {
+            let h = -1.0 + 2.0 * i as f64 / 20000.0;
+            let theta = h.acos() / 3.0;
+            let mut exact = [0, 1, 2].map(|k| 2.0 * (theta + 2.0 * std::f64::consts::PI * k as f64 / 3.0).cos());
+            exact.sort_by(f64::total_cmp);
+            let roots = cubic_roots(h);
+            for k in 0..3 {
+                // the coinciding pair near |h| = 1 is as sensitive as the cosines
+                let tol = if (1.0 - h.abs()) < 1e-6 { 1e-7 } else { 1e-13 };
+                assert!((roots[k] - exact[k]).abs() < tol, "h {h} root {k}: {} vs {}", roots[k], exact[k]);
+            }
+            let isolated = if h >= 0.0 { 2 } else { 0 };
+            assert!((roots[isolated] - exact[isolated]).abs() < 1e-15, "h {h}");
         }
     }
 

@@ -53,6 +53,11 @@ pub struct HexReference {
     /// configuration, (2 Σₐ|Bₐ|²)^(−½): the step length of a material that works in
     /// nominal stress.
     pub reference_length: f64,
+    /// Σₐ Xₐ Γᵅₐ [m] of the reference nodes, one per mode: γᵅₐ = (Γᵅₐ − hᵅ·Bₐ)/8, so
+    /// the modes and their nodal forces follow from F and sign sums of the nodes.
+    pub hourglass_moment: [Vec3; 4],
+    /// Σₐ Bₐ ⊗ Bₐ [1/m²]: Σₐ|F⁻ᵀBₐ|² = F⁻¹F⁻ᵀ : this, without a walk over the nodes.
+    pub grad_gram: Mat3,
 }
 
 /// Hourglass history of one element, in its own axes.
@@ -73,6 +78,53 @@ pub struct HourglassHistory {
 /// Natural coordinates each hourglass base vector is the product of (HOURGLASS_BASE
 /// order: ηζ, ξζ, ξη, ξηζ).
 const HOURGLASS_AXES: [&[usize]; 4] = [&[1, 2], &[0, 2], &[0, 1], &[0, 1, 2]];
+
+/// Sign sums of the nodes, component by component: `sum[k][S]` = Σₐ yₐₖ Πᵢ∈S ξᵢ(a)
+/// for every subset S of the natural axes (index bit 0 ξ, bit 1 η, bit 2 ζ).
+pub type CornerSums = [[f64; 8]; 3];
+
+/// Entries of [`CornerSums`] that are 8× the half axes ξ, η, ζ.
+pub const SUM_AXES: [usize; 3] = [1, 2, 4];
+/// Entries of [`CornerSums`] that are the hourglass base sums, in HOURGLASS_BASE
+/// order (ηζ, ξζ, ξη, ξηζ).
+pub const SUM_MODES: [usize; 4] = [6, 5, 3, 7];
+
+/// The node sum, 8× the half axes and the hourglass base sums of `y`: each is a
+/// ±1 pattern of the nodes, so one Walsh–Hadamard butterfly (24 additions per
+/// component) gives all eight, where separate walks over the nodes cost 56. The
+/// nodes enter in the binary order of their corners (node 2 is corner +,+,−, i.e.
+/// 3; node 3 is 2; likewise 6 and 7).
+#[inline]
+pub fn corner_sums(y: &[Vec3; 8]) -> CornerSums {
+    std::array::from_fn(|k| {
+        let [a0, a1, a2, a3, a4, a5, a6, a7] = [y[0][k], y[1][k], y[3][k], y[2][k], y[4][k], y[5][k], y[7][k], y[6][k]];
+        let (b0, b1, b2, b3, b4, b5, b6, b7) = (a0 + a1, a1 - a0, a2 + a3, a3 - a2, a4 + a5, a5 - a4, a6 + a7, a7 - a6);
+        let (c0, c1, c2, c3, c4, c5, c6, c7) = (b0 + b2, b1 + b3, b2 - b0, b3 - b1, b4 + b6, b5 + b7, b6 - b4, b7 - b5);
+        [c0 + c4, c1 + c5, c2 + c6, c3 + c7, c4 - c0, c5 - c1, c6 - c2, c7 - c3]
+    })
+}
+
+/// Entry `s` of the sums as a vector.
+#[inline]
+pub fn corner_sum(sums: &CornerSums, s: usize) -> Vec3 {
+    Vec3::new(sums[0][s], sums[1][s], sums[2][s])
+}
+
+/// Σ_α yᵅ Γᵅₐ for every node a, the distribution of coefficients `y` on the
+/// hourglass base vectors: the transposed butterfly of [`corner_sums`] with only
+/// the four hourglass entries non-zero (14 additions per component, not 32).
+#[inline]
+pub fn hourglass_spread(y: &[Vec3; 4]) -> [Vec3; 8] {
+    let per_component: [[f64; 8]; 3] = std::array::from_fn(|k| {
+        // base entries: ηζ → 6, ξζ → 5, ξη → 3, ξηζ → 7
+        let (y6, y5, y3, y7) = (y[0][k], y[1][k], y[2][k], y[3][k]);
+        let (b4, b5, b6, b7) = (-y5, y5, y6 - y7, y6 + y7);
+        let (c0, c4, c5, c6, c7) = (y3, b4 - b6, b5 - b7, b4 + b6, b5 + b7);
+        // node order (binary corners 0, 1, 3, 2, 4, 5, 7, 6)
+        [c0 - c4, -c0 - c5, c0 - c7, -c0 - c6, c0 + c4, c5 - c0, c0 + c7, c6 - c0]
+    });
+    std::array::from_fn(|a| Vec3::new(per_component[0][a], per_component[1][a], per_component[2][a]))
+}
 
 /// Half-length vectors ∂x/∂ξᵢ at the element centre [m], i = ξ, η, ζ.
 fn half_axes(x: &[Vec3; 8]) -> [Vec3; 3] {
@@ -136,12 +188,15 @@ impl HexReference {
             *b /= volume;
         }
         let mut hourglass = [[0.0; 8]; 4];
+        let mut hourglass_moment = [Vec3::zeros(); 4];
         for (m, base) in HOURGLASS_BASE.iter().enumerate() {
             let hx: Vec3 = (0..8).map(|a| x[a] * base[a]).sum();
             for a in 0..8 {
                 hourglass[m][a] = 0.125 * (base[a] - hx.dot(&grad[a]));
             }
+            hourglass_moment[m] = hx;
         }
+        let grad_gram = grad.iter().map(|b| b * b.transpose()).sum();
         // Exact linear-strain energy of u = q eᵢ hᵅ(ξ, η, ζ) in a rectangular brick of
         // half-lengths l, keeping the normal (bending) strain ∂uᵢ/∂xᵢ and dropping the
         // parasitic shear that locks thin elements (Belytschko & Bindeman 1993, the
@@ -162,7 +217,7 @@ impl HexReference {
             }
         }
         let reference_length = (2.0 * grad.iter().map(|b| b.norm_squared()).sum::<f64>()).sqrt().recip();
-        Some(Self { volume, grad, hourglass, hourglass_normal, hourglass_shear, reference_length })
+        Some(Self { volume, grad, hourglass, hourglass_normal, hourglass_shear, reference_length, hourglass_moment, grad_gram })
     }
 
     /// Deformation gradient F = Σ xₐ ⊗ Bₐ.
@@ -172,6 +227,59 @@ impl HexReference {
             f += x[a] * self.grad[a].transpose();
         }
         f
+    }
+
+    /// F = Σ xₐ ⊗ Bₐ and its rate Ḟ = Σ vₐ ⊗ Bₐ in one walk over the nodes.
+    pub fn gradients(&self, x: &[Vec3; 8], v: &[Vec3; 8]) -> (Mat3, Mat3) {
+        let mut f = Mat3::zeros();
+        let mut f_dot = Mat3::zeros();
+        for a in 0..8 {
+            let b = self.grad[a].transpose();
+            f += x[a] * b;
+            f_dot += v[a] * b;
+        }
+        (f, f_dot)
+    }
+
+    /// [`Self::hourglass_forces`] up to the nodal distribution: the same history
+    /// update, from the deformation gradient `f` and the nodes' [`corner_sums`]
+    /// (qᵅ = (Σₐ xₐΓᵅₐ − F hᵅ)/8). Returns the generalised forces Qᵅ [N] as global
+    /// vectors, for [`Self::nodal_forces`], and the hourglass energy [J].
+    pub fn hourglass_update(&self, f: &Mat3, sums: &CornerSums, e: f64, g: f64, coef: f64, hist: &mut HourglassHistory) -> ([Vec3; 4], f64) {
+        // element_axes normalises, so the half axes' factor 1/8 drops out
+        let axes = element_axes(&SUM_AXES.map(|s| corner_sum(sums, s)));
+        let mut force_modes = [Vec3::zeros(); 4];
+        for m in 0..4 {
+            let q = (corner_sum(sums, SUM_MODES[m]) - f * self.hourglass_moment[m]) * 0.125;
+            let mut force_mode = Vec3::zeros();
+            for (i, axis) in axes.iter().enumerate() {
+                let k = coef * (e * self.hourglass_normal[m][i] + g * self.hourglass_shear[m][i]);
+                let qi = axis.dot(&q);
+                hist.force[m][i] += k * (qi - hist.amplitude[m][i]);
+                hist.amplitude[m][i] = qi;
+                force_mode += axis * hist.force[m][i];
+            }
+            hist.energy += 0.5 * (hist.force_global[m] + force_mode).dot(&(q - hist.amplitude_global[m]));
+            hist.force_global[m] = force_mode;
+            hist.amplitude_global[m] = q;
+            force_modes[m] = force_mode;
+        }
+        (force_modes, hist.energy)
+    }
+
+    /// Nodal forces [N] fₐ = −V₀PBₐ − Σ Qᵅγᵅₐ of a first Piola–Kirchhoff stress
+    /// `p` [Pa] and generalised hourglass forces `q_force` [N], written over
+    /// `force`. With γᵅₐ = (Γᵅₐ − hᵅ·Bₐ)/8 both parts share one product per node,
+    /// fₐ = −(V₀P − ⅛ Σ Qᵅ⊗hᵅ) Bₐ − ⅛ Σ QᵅΓᵅₐ, the last a [`hourglass_spread`].
+    pub fn nodal_forces(&self, p: &Mat3, q_force: &[Vec3; 4], force: &mut [Vec3; 8]) {
+        let mut m = p * self.volume;
+        for (q, h) in q_force.iter().zip(&self.hourglass_moment) {
+            m -= q * (h * 0.125).transpose();
+        }
+        let spread = hourglass_spread(&q_force.map(|q| q * 0.125));
+        for a in 0..8 {
+            force[a] = -(m * self.grad[a]) - spread[a];
+        }
     }
 
     /// Hourglass mode amplitudes qᵅ [m].
@@ -236,6 +344,65 @@ mod tests {
         x[6] += Vec3::new(0.1e-3, 0.05e-3, 0.08e-3);
         x[1] += Vec3::new(-0.05e-3, 0.02e-3, 0.0);
         x
+    }
+
+    /// The butterflies against the sign patterns they stand for.
+    #[test]
+    fn corner_sums_and_hourglass_spread_are_the_sign_patterns() {
+        let y: [Vec3; 8] = std::array::from_fn(|a| Vec3::new(1.0 + a as f64, (a * a) as f64 - 3.5, 0.25 * (a as f64).powi(3)));
+        let sums = corner_sums(&y);
+        let total: Vec3 = y.iter().sum();
+        assert!((corner_sum(&sums, 0) - total).norm() < 1e-12);
+        for (i, &s) in SUM_AXES.iter().enumerate() {
+            let direct: Vec3 = (0..8).map(|a| y[a] * HEX_CORNERS[a][i]).sum();
+            assert!((corner_sum(&sums, s) - direct).norm() < 1e-12, "axis {i}");
+            assert!((corner_sum(&sums, s) * 0.125 - half_axes(&y)[i]).norm() < 1e-12, "half axis {i}");
+        }
+        for (m, &s) in SUM_MODES.iter().enumerate() {
+            let direct: Vec3 = (0..8).map(|a| y[a] * HOURGLASS_BASE[m][a]).sum();
+            assert!((corner_sum(&sums, s) - direct).norm() < 1e-12, "mode {m}");
+        }
+        let coef: [Vec3; 4] = std::array::from_fn(|m| Vec3::new(1.0 + m as f64, -2.0 * m as f64, 0.5 + (m * m) as f64));
+        let spread = hourglass_spread(&coef);
+        for a in 0..8 {
+            let direct: Vec3 = (0..4).map(|m| coef[m] * HOURGLASS_BASE[m][a]).sum();
+            assert!((spread[a] - direct).norm() < 1e-12, "node {a}: {} vs {direct}", spread[a]);
+        }
+    }
+
+    /// The fused update and nodal forces against the walk over the nodes.
+    #[test]
+    fn fused_hourglass_forces_match_the_walk_over_the_nodes() {
+        let x0 = distorted();
+        let r = HexReference::new(&x0).unwrap();
+        let rot = nalgebra::Rotation3::from_euler_angles(0.2, -0.5, 0.8).into_inner();
+        let mut h_walk = HourglassHistory::default();
+        let mut h_fused = HourglassHistory::default();
+        for step in 1..4 {
+            let t = step as f64;
+            let x: [Vec3; 8] = std::array::from_fn(|a| rot * (x0[a] + Vec3::new(0.02 * t * (a as f64 - 3.5), 0.01 * ((a * 5 % 8) as f64 - 3.5), -0.015 * t * (a % 3) as f64) * 1e-3) + Vec3::new(0.03, 0.01, -0.02));
+            let mut f_walk = [Vec3::zeros(); 8];
+            let e_walk = r.hourglass_forces(&x, 6e6, 2e6, 1.0, &mut h_walk, &mut f_walk);
+            let f = r.deformation_gradient(&x);
+            let (q_force, e_fused) = r.hourglass_update(&f, &corner_sums(&x), 6e6, 2e6, 1.0, &mut h_fused);
+            let mut f_fused = [Vec3::zeros(); 8];
+            r.nodal_forces(&Mat3::zeros(), &q_force, &mut f_fused);
+            let scale = f_walk.iter().map(|v| v.norm()).fold(0.0, f64::max);
+            assert!(scale > 0.0);
+            for a in 0..8 {
+                assert!((f_walk[a] - f_fused[a]).norm() < 1e-10 * scale, "step {step} node {a}: {} vs {}", f_walk[a], f_fused[a]);
+            }
+            assert!((e_walk - e_fused).abs() < 1e-10 * e_walk.abs(), "{e_walk} vs {e_fused}");
+        }
+        // and the stress part is −V₀PBₐ
+        let p = Mat3::new(1.0, 0.3, -0.2, 0.1, 2.0, 0.4, -0.3, 0.2, 1.5) * 1e5;
+        let mut f_ref = [Vec3::zeros(); 8];
+        r.stress_forces(&p, &mut f_ref);
+        let mut f_fused = [Vec3::zeros(); 8];
+        r.nodal_forces(&p, &[Vec3::zeros(); 4], &mut f_fused);
+        for a in 0..8 {
+            assert!((f_ref[a] - f_fused[a]).norm() < 1e-12 * f_ref[a].norm());
+        }
     }
 
     #[test]

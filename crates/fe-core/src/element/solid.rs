@@ -7,12 +7,15 @@
 
 use rayon::prelude::*;
 
-use crate::element::hex8::HexReference;
+use crate::element::hex8::{corner_sums, HexReference};
 use crate::material::prony::PRONY_MAX_TERMS;
 use crate::material::Material;
 use crate::model::{Model, Part};
 use crate::state::HexHistory;
 use crate::{Mat3, Vec3};
+
+#[cfg(test)]
+mod reference;
 
 /// What the pass reports of one element.
 #[derive(Debug, Clone, Copy, Default)]
@@ -56,9 +59,9 @@ impl SolidBuffers {
 /// bₐ = F⁻ᵀBₐ. For a nearly incompressible material this mode is the stiffest of a
 /// one-point hexahedron, and a step from volume / largest face area (the usual
 /// solid-element length) is √3 too long for a cube: a rubber ball diverges with it.
-fn dilatational_length(reference: &HexReference, f_inv: &Mat3) -> f64 {
-    let g = f_inv.transpose();
-    let sum: f64 = reference.grad.iter().map(|b| (g * b).norm_squared()).sum();
+/// Σₐ|F⁻ᵀBₐ|² = F⁻ᵀ : F⁻ᵀ(Σₐ Bₐ⊗Bₐ), one product instead of eight.
+fn dilatational_length(reference: &HexReference, f_inv_t: &Mat3) -> f64 {
+    let sum = f_inv_t.dot(&(f_inv_t * reference.grad_gram));
     (2.0 * sum).sqrt().recip()
 }
 
@@ -66,6 +69,13 @@ fn dilatational_length(reference: &HexReference, f_inv: &Mat3) -> f64 {
 fn principal(f: &Mat3) -> ([f64; 3], Mat3) {
     let (l2, vectors) = crate::sym3::sym_eigen(&(f * f.transpose()));
     ([l2[0].max(0.0).sqrt(), l2[1].max(0.0).sqrt(), l2[2].max(0.0).sqrt()], vectors)
+}
+
+/// Cofactor matrix of F, columns f₁×f₂, f₂×f₀, f₀×f₁: F⁻ᵀ = cof F / J, and
+/// J = f₀·(f₁×f₂) from its first column.
+fn cofactor(f: &Mat3) -> Mat3 {
+    let (c0, c1, c2) = (f.column(0), f.column(1), f.column(2));
+    Mat3::from_columns(&[c1.cross(&c2), c2.cross(&c0), c0.cross(&c1)])
 }
 
 /// Forces and report of one hexahedron. `x`, `v`: its node positions [m] and
@@ -79,19 +89,31 @@ pub fn hex_kernel(
     opts: SolidOptions,
     force: &mut [Vec3; 8],
 ) -> Result<HexOutput, f64> {
-    hex_kernel_with(part, reference, x, v, history, opts, &prony_factors(part, opts.dt), force)
+    hex_kernel_with(part, reference, x, v, history, opts, &PartStep::new(part, opts.dt), force)
 }
 
-/// The Prony factors of a part's rubber over a step `dt` [s] (ones for a foam).
-fn prony_factors(part: &Part, dt: f64) -> [(f64, f64); PRONY_MAX_TERMS] {
-    match &part.material {
-        Material::Rubber { prony, .. } => prony.step_factors(dt),
-        Material::Foam(_) => [(1.0, 1.0); PRONY_MAX_TERMS],
+/// What the pass evaluates once per part and step rather than once per element.
+#[derive(Debug, Clone, Copy)]
+pub struct PartStep {
+    /// The Prony factors of the part's rubber over the step (`Prony::step_factors`;
+    /// ones for a foam).
+    pub prony: [(f64, f64); PRONY_MAX_TERMS],
+    /// The part's shear modulus [Pa] (`Part::shear_modulus`).
+    pub shear_modulus: f64,
+}
+
+impl PartStep {
+    pub fn new(part: &Part, dt: f64) -> Self {
+        let prony = match &part.material {
+            Material::Rubber { prony, .. } => prony.step_factors(dt),
+            Material::Foam(_) => [(1.0, 1.0); PRONY_MAX_TERMS],
+        };
+        Self { prony, shear_modulus: part.shear_modulus() }
     }
 }
 
-/// [`hex_kernel`] with the step's Prony factors of the element's part
-/// (`Prony::step_factors`), which the pass evaluates once per part.
+/// [`hex_kernel`] with the part's constants of the step, which the pass evaluates
+/// once per part.
 #[allow(clippy::too_many_arguments)]
 pub fn hex_kernel_with(
     part: &Part,
@@ -100,25 +122,25 @@ pub fn hex_kernel_with(
     v: &[Vec3; 8],
     history: &mut HexHistory,
     opts: SolidOptions,
-    prony_step: &[(f64, f64); PRONY_MAX_TERMS],
+    step: &PartStep,
     force: &mut [Vec3; 8],
 ) -> Result<HexOutput, f64> {
-    let f = reference.deformation_gradient(x);
-    let j = f.determinant();
+    let (f, f_dot) = reference.gradients(x, v);
+    let cof = cofactor(&f);
+    let j = f.column(0).dot(&cof.column(0));
     if !(j > 0.0) {
         return Err(j);
     }
     let (lambda, dirs) = principal(&f);
     let mut out = HexOutput { volume_ratio: j, ..Default::default() };
     let (tau_principal, modulus) = match &part.material {
-        Material::Rubber { ogden, prony } => {
+        Material::Rubber { ogden, .. } => {
             let (tau, w) = ogden.kirchhoff(lambda);
             out.strain_energy = w * reference.volume;
-            let shear = ogden.shear_modulus() + prony.instantaneous_shear();
             // P-wave modulus of the current state: the bulk tangent d(J K (J−1))/dJ
             // stiffens in compression-release, so take the larger of it and K.
             let bulk = ogden.bulk * (2.0 * j - 1.0).max(1.0);
-            (tau, bulk + 4.0 / 3.0 * shear)
+            (tau, bulk + 4.0 / 3.0 * step.shear_modulus)
         }
         Material::Foam(foam) => {
             let (tau, tangent) = foam.kirchhoff(lambda, &mut history.foam_max);
@@ -126,31 +148,24 @@ pub fn hex_kernel_with(
             (tau, tangent)
         }
     };
-    let mut tau = Mat3::zeros();
-    for k in 0..3 {
-        let n = dirs.column(k);
-        tau += n * n.transpose() * tau_principal[k];
-    }
+    // Σₖ τₖ nₖ⊗nₖ = N diag(τ) Nᵀ
+    let scaled = Mat3::from_columns(&[dirs.column(0) * tau_principal[0], dirs.column(1) * tau_principal[1], dirs.column(2) * tau_principal[2]]);
+    let mut tau = scaled * dirs.transpose();
     if let Material::Rubber { prony, .. } = &part.material {
         if opts.viscoelastic && !prony.g.is_empty() {
             let strain = (f.transpose() * f - Mat3::identity()) * 0.5;
             let de = strain - history.strain;
             history.strain = strain;
-            let s_v = prony.advance_with(&mut history.prony, &de, prony_step);
+            let s_v = prony.advance_with(&mut history.prony, &de, &step.prony);
             tau += f * s_v * f.transpose();
         }
     }
-    // velocity gradient L = Ḟ F⁻¹: its trace drives the bulk viscosity, its
-    // symmetric part D the foam's material viscosity
-    let f_inv = f.try_inverse().ok_or(j)?;
-    let mut f_dot = Mat3::zeros();
-    for a in 0..8 {
-        f_dot += v[a] * reference.grad[a].transpose();
-    }
-    let l_vel = f_dot * f_inv;
-    let rate = l_vel.trace();
+    let f_inv_t = cof * j.recip();
+    // velocity gradient L = Ḟ F⁻¹: its trace (Ḟ : F⁻ᵀ) drives the bulk viscosity,
+    // its symmetric part D the foam's material viscosity
+    let rate = f_dot.dot(&f_inv_t);
     let volume = j * reference.volume;
-    let length = dilatational_length(reference, &f_inv);
+    let length = dilatational_length(reference, &f_inv_t);
     let c = (modulus / part.density).sqrt();
     let mut q_speed = 0.0;
     // The foam works in nominal stress: its stiffness is tangent · V₀Σ|Bₐ|² with the
@@ -160,6 +175,7 @@ pub fn hex_kernel_with(
     if let Material::Foam(foam) = &part.material {
         step_length = reference.reference_length;
         if foam.viscosity > 0.0 || foam.viscosity_quadratic > 0.0 {
+            let l_vel = f_dot * f_inv_t.transpose();
             let d = (l_vel + l_vel.transpose()) * 0.5;
             let (sigma, power, eta) = foam.viscous_stress(&d);
             tau += sigma * j;
@@ -177,17 +193,18 @@ pub fn hex_kernel_with(
         q_speed += part.bulk_linear * c + part.bulk_quadratic * part.bulk_quadratic * length * rate.abs();
     }
     out.dt = step_length / (q_speed + (q_speed * q_speed + c * c).sqrt());
-    let p = tau * f_inv.transpose();
-    *force = [Vec3::zeros(); 8];
-    reference.stress_forces(&p, force);
+    let p = tau * f_inv_t;
     // Hourglass moduli: the rubber's instantaneous ones (E = 3G, nearly
     // incompressible); a crushed foam is far stiffer than its initial modulus, so
     // it uses its current loading tangent (ν ≈ 0: G = E/2).
     let (hg_young, hg_shear) = match &part.material {
         Material::Foam(_) => (modulus, 0.5 * modulus),
-        Material::Rubber { .. } => (3.0 * part.shear_modulus(), part.shear_modulus()),
+        Material::Rubber { .. } => (3.0 * step.shear_modulus, step.shear_modulus),
     };
-    out.hourglass_energy = reference.hourglass_forces(x, hg_young, hg_shear, part.hourglass_coef, &mut history.hourglass, force);
+    let sums = corner_sums(x);
+    let (q_force, hourglass_energy) = reference.hourglass_update(&f, &sums, hg_young, hg_shear, part.hourglass_coef, &mut history.hourglass);
+    out.hourglass_energy = hourglass_energy;
+    reference.nodal_forces(&p, &q_force, force);
     Ok(out)
 }
 
@@ -208,7 +225,7 @@ pub fn solid_forces(
     opts: SolidOptions,
     node_force: &mut [Vec3],
 ) -> Result<(), Inverted> {
-    let part_prony: Vec<[(f64, f64); PRONY_MAX_TERMS]> = model.parts.iter().map(|p| prony_factors(p, opts.dt)).collect();
+    let part_step: Vec<PartStep> = model.parts.iter().map(|p| PartStep::new(p, opts.dt)).collect();
     // the lowest-numbered inverted element, whatever the thread count
     let failure = buffers
         .hex_force
@@ -221,7 +238,7 @@ pub fn solid_forces(
             let xe: [Vec3; 8] = std::array::from_fn(|a| x[nodes[a] as usize]);
             let ve: [Vec3; 8] = std::array::from_fn(|a| v[nodes[a] as usize]);
             let part_index = model.hex_part[e] as usize;
-            match hex_kernel_with(&model.parts[part_index], &model.hex_ref[e], &xe, &ve, hist, opts, &part_prony[part_index], force) {
+            match hex_kernel_with(&model.parts[part_index], &model.hex_ref[e], &xe, &ve, hist, opts, &part_step[part_index], force) {
                 Ok(o) => {
                     *out = o;
                     None
@@ -263,6 +280,96 @@ mod tests {
         let mut f = [Vec3::zeros(); 8];
         let o = hex_kernel(p, r, x, &[Vec3::zeros(); 8], &mut h, SolidOptions { dt: 0.0, viscoelastic: false }, &mut f).unwrap();
         o.strain_energy + o.hourglass_energy
+    }
+
+    fn close(a: f64, b: f64, scale: f64, what: &str) {
+        assert!((a - b).abs() <= 1e-10 * scale, "{what}: {a} vs {b} (scale {scale})");
+    }
+
+    /// The kernel against the plain statement of its formulas (one walk over the
+    /// nodes per quantity, nalgebra's eigen-solver) on randomly distorted, rotated,
+    /// stretched and hourglassed elements, both materials, with Prony history, foam
+    /// viscosity and bulk viscosity, over several steps so that the histories the
+    /// two carry must stay equal too.
+    #[test]
+    fn kernel_matches_the_reference_formulas_on_random_elements() {
+        let mut seed = 987654321_u64;
+        let mut rnd = move || {
+            seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            ((seed >> 11) as f64) / ((1u64 << 53) as f64) - 0.5
+        };
+        let mut foam = match fixtures::felt() {
+            crate::material::Material::Foam(f) => f,
+            _ => unreachable!(),
+        };
+        foam.viscosity = 20.0;
+        foam.viscosity_quadratic = 0.05;
+        let parts = [
+            Part { bulk_linear: 0.06, bulk_quadratic: 1.5, ..part(fixtures::rubber(4.0)) },
+            Part { bulk_linear: 0.06, bulk_quadratic: 1.5, ..part(crate::material::Material::Foam(foam)) },
+        ];
+        let opts = SolidOptions { dt: 2e-6, viscoelastic: true };
+        let mut compared = 0;
+        for trial in 0..400 {
+            let p = &parts[trial % 2];
+            let h = 2e-3 * (1.0 + rnd());
+            let x0: [Vec3; 8] = std::array::from_fn(|a| {
+                let c = HEX_CORNERS[a];
+                Vec3::new(c[0] * (1.0 + 0.4 * rnd()), c[1] * (1.0 + 0.4 * rnd()), c[2] * (1.0 + 0.4 * rnd())) * (0.5 * h) + Vec3::new(rnd(), rnd(), rnd()) * (0.2 * h)
+            });
+            let Some(r) = HexReference::new(&x0) else { continue };
+            let centre = Vec3::new(0.03, -0.02, 0.01) * (2.0 * rnd());
+            let rot = nalgebra::Rotation3::from_euler_angles(6.0 * rnd(), 6.0 * rnd(), 6.0 * rnd()).into_inner();
+            let mut h_fast = HexHistory::default();
+            let mut h_ref = HexHistory::default();
+            let stretch = Mat3::identity() + Mat3::from_fn(|_, _| 0.4 * rnd());
+            let bend: [Vec3; 8] = std::array::from_fn(|_| Vec3::new(rnd(), rnd(), rnd()) * (0.1 * h));
+            for step in 0..4 {
+                let t = step as f64 / 3.0;
+                let deform = Mat3::identity() + (stretch - Mat3::identity()) * t;
+                let x: [Vec3; 8] = std::array::from_fn(|a| centre + rot * (deform * x0[a] + bend[a] * t));
+                let v: [Vec3; 8] = std::array::from_fn(|a| rot * ((stretch - Mat3::identity()) * x0[a] + bend[a]) * 3e3 + Vec3::new(0.0, 0.0, -30.0));
+                let mut f_fast = [Vec3::zeros(); 8];
+                let mut f_ref = [Vec3::zeros(); 8];
+                let step_constants = PartStep::new(p, opts.dt);
+                let o_fast = hex_kernel_with(p, &r, &x, &v, &mut h_fast, opts, &step_constants, &mut f_fast);
+                let o_ref = reference::hex_kernel_with(p, &r, &x, &v, &mut h_ref, opts, &step_constants.prony, &mut f_ref);
+                let (o_fast, o_ref) = match (o_fast, o_ref) {
+                    (Ok(a), Ok(b)) => (a, b),
+                    (Err(_), Err(_)) => break,
+                    (a, b) => panic!("trial {trial}: {a:?} vs {b:?}"),
+                };
+                // Positions are absolute (up to 0.035 m for elements of 2 mm), so a
+                // nearly rigid state's forces are rounding of about ε|x|/h of the
+                // stiffness: compare against the force of a 10⁻³ strain at least.
+                let floor = 1e-3 * p.shear_modulus() * h * h;
+                let scale = f_ref.iter().map(|f| f.norm()).fold(floor, f64::max);
+                for a in 0..8 {
+                    for k in 0..3 {
+                        close(f_fast[a][k], f_ref[a][k], scale, &format!("trial {trial} step {step} force {a} {k}"));
+                    }
+                }
+                // the energies are sums of O(1) terms that cancel near rest, so they
+                // carry rounding of about ε·G·V₀ whatever their size
+                let energy = o_ref.strain_energy.abs() + o_ref.hourglass_energy.abs() + 1e-4 * p.shear_modulus() * r.volume;
+                close(o_fast.dt, o_ref.dt, o_ref.dt, "dt");
+                close(o_fast.strain_energy, o_ref.strain_energy, energy, "strain energy");
+                close(o_fast.hourglass_energy, o_ref.hourglass_energy, energy, "hourglass energy");
+                close(o_fast.viscous_power, o_ref.viscous_power, o_ref.viscous_power.abs() + 1e-300, "viscous power");
+                close(o_fast.volume_ratio, o_ref.volume_ratio, 1.0, "volume ratio");
+                close(h_fast.foam_max, h_ref.foam_max, 1.0, "foam history");
+                let prony_scale = h_ref.prony.iter().map(|s| s.norm()).fold(1e-300, f64::max);
+                for (a, b) in h_fast.prony.iter().zip(&h_ref.prony) {
+                    close((a - b).norm(), 0.0, prony_scale, "prony history");
+                }
+                let hg_scale = h_ref.hourglass.force_global.iter().map(|q| q.norm()).fold(floor, f64::max);
+                for m in 0..4 {
+                    close((h_fast.hourglass.force_global[m] - h_ref.hourglass.force_global[m]).norm(), 0.0, hg_scale, "hourglass force");
+                }
+                compared += 1;
+            }
+        }
+        assert!(compared > 1000, "only {compared} states compared");
     }
 
     /// The fast kernel's forces equal minus the numerical derivative of its energy:

@@ -24,16 +24,19 @@ impl Ogden {
 
     /// Principal Kirchhoff stresses [Pa] and strain energy per reference volume
     /// [J/m³] for principal stretches `lambda` with J = λ₁λ₂λ₃.
+    ///
+    /// λ̄ₖ^α = exp(α ln λ̄ₖ).
     pub fn kirchhoff(&self, lambda: [f64; 3]) -> ([f64; 3], f64) {
         let j = lambda[0] * lambda[1] * lambda[2];
-        // λ̄ₖ^α = exp(α ln λ̄ₖ): three logarithms serve every term
-        let ln = [lambda[0].ln(), lambda[1].ln(), lambda[2].ln()];
-        let ln_j3 = (ln[0] + ln[1] + ln[2]) / 3.0;
-        let ln_bar = [ln[0] - ln_j3, ln[1] - ln_j3, ln[2] - ln_j3];
+        // ln λ̄ₖ = ⅓ ln(λₖ³/J), and λ̄₁λ̄₂λ̄₃ = 1: two logarithms, and two
+        // exponentials per term, serve every term
+        let ln_bar0 = (lambda[0] * lambda[0] * lambda[0] / j).ln() / 3.0;
+        let ln_bar1 = (lambda[1] * lambda[1] * lambda[1] / j).ln() / 3.0;
         let mut tau = [0.0; 3];
         let mut energy = 0.5 * self.bulk * (j - 1.0) * (j - 1.0);
         for (&mu, &alpha) in self.mu.iter().zip(&self.alpha) {
-            let p = [(alpha * ln_bar[0]).exp(), (alpha * ln_bar[1]).exp(), (alpha * ln_bar[2]).exp()];
+            let (p0, p1) = ((alpha * ln_bar0).exp(), (alpha * ln_bar1).exp());
+            let p = [p0, p1, (p0 * p1).recip()];
             let mean = (p[0] + p[1] + p[2]) / 3.0;
             for k in 0..3 {
                 tau[k] += mu * (p[k] - mean);
@@ -90,6 +93,33 @@ mod tests {
                 .map(|(mu, a)| mu * (lambda.powf(a - 1.0) - lambda.powf(-a / 2.0 - 1.0)))
                 .sum();
             assert!((nominal - exact).abs() < 1e-4 * exact.abs().max(1e3), "λ={lambda}: {nominal} vs {exact}");
+        }
+    }
+
+    /// The two-logarithm, two-exponential form against the formula as written,
+    /// λ̄ₖ^α from each stretch's own power.
+    #[test]
+    fn kirchhoff_matches_the_formula_as_written() {
+        let m = reference_rubber();
+        for l in [[1.0, 1.0, 1.0], [0.8, 1.1, 1.05], [0.5, 1.6, 1.2], [1.0 + 1e-7, 1.0 - 2e-7, 1.0], [1.3, 0.7, 0.95]] {
+            let j: f64 = l.iter().product();
+            let bar = l.map(|x| x / j.cbrt());
+            let mut tau = [m.bulk * j * (j - 1.0); 3];
+            let mut w = 0.5 * m.bulk * (j - 1.0) * (j - 1.0);
+            for (mu, a) in m.mu.iter().zip(&m.alpha) {
+                let p = bar.map(|b| b.powf(*a));
+                for k in 0..3 {
+                    tau[k] += mu * (p[k] - (p[0] + p[1] + p[2]) / 3.0);
+                }
+                w += mu / a * (p[0] + p[1] + p[2] - 3.0);
+            }
+            let (tau_fast, w_fast) = m.kirchhoff(l);
+            // both carry rounding of about ε·K in any state
+            let scale = tau.iter().fold(m.bulk * 1e-4, |s, t| s.max(t.abs()));
+            for k in 0..3 {
+                assert!((tau_fast[k] - tau[k]).abs() < 1e-12 * scale, "{l:?} {k}: {} vs {}", tau_fast[k], tau[k]);
+            }
+            assert!((w_fast - w).abs() < 1e-12 * (w.abs() + m.bulk * 1e-4), "{l:?}: {w_fast} vs {w}");
         }
     }
 

@@ -1,0 +1,122 @@
+//! The solid kernel as first written, one walk over the nodes per quantity and
+//! nalgebra's iterative eigen-solver for the principal stretches: the plain
+//! statement of the formulas that the fast kernel is tested against.
+
+use crate::element::hex8::HexReference;
+use crate::element::solid::{HexOutput, SolidOptions};
+use crate::material::prony::PRONY_MAX_TERMS;
+use crate::material::Material;
+use crate::model::Part;
+use crate::state::HexHistory;
+use crate::{Mat3, Vec3};
+
+fn dilatational_length(reference: &HexReference, f_inv: &Mat3) -> f64 {
+    let g = f_inv.transpose();
+    let sum: f64 = reference.grad.iter().map(|b| (g * b).norm_squared()).sum();
+    (2.0 * sum).sqrt().recip()
+}
+
+fn principal(f: &Mat3) -> ([f64; 3], Mat3) {
+    let eigen = nalgebra::SymmetricEigen::new(f * f.transpose());
+    let l = eigen.eigenvalues.map(|l2| l2.max(0.0).sqrt());
+    ([l[0], l[1], l[2]], eigen.eigenvectors)
+}
+
+#[allow(clippy::too_many_arguments)]
+pub fn hex_kernel_with(
+    part: &Part,
+    reference: &HexReference,
+    x: &[Vec3; 8],
+    v: &[Vec3; 8],
+    history: &mut HexHistory,
+    opts: SolidOptions,
+    prony_step: &[(f64, f64); PRONY_MAX_TERMS],
+    force: &mut [Vec3; 8],
+) -> Result<HexOutput, f64> {
+    let f = reference.deformation_gradient(x);
+    let j = f.determinant();
+    if !(j > 0.0) {
+        return Err(j);
+    }
+    let (lambda, dirs) = principal(&f);
+    let mut out = HexOutput { volume_ratio: j, ..Default::default() };
+    let (tau_principal, modulus) = match &part.material {
+        Material::Rubber { ogden, prony } => {
+            let (tau, w) = ogden.kirchhoff(lambda);
+            out.strain_energy = w * reference.volume;
+            let shear = ogden.shear_modulus() + prony.instantaneous_shear();
+            // P-wave modulus of the current state: the bulk tangent d(J K (J−1))/dJ
+            // stiffens in compression-release, so take the larger of it and K.
+            let bulk = ogden.bulk * (2.0 * j - 1.0).max(1.0);
+            (tau, bulk + 4.0 / 3.0 * shear)
+        }
+        Material::Foam(foam) => {
+            let (tau, tangent) = foam.kirchhoff(lambda, &mut history.foam_max);
+            out.strain_energy = lambda.iter().map(|l| foam.loading_energy(1.0 - l)).sum::<f64>() * reference.volume;
+            (tau, tangent)
+        }
+    };
+    let mut tau = Mat3::zeros();
+    for k in 0..3 {
+        let n = dirs.column(k);
+        tau += n * n.transpose() * tau_principal[k];
+    }
+    if let Material::Rubber { prony, .. } = &part.material {
+        if opts.viscoelastic && !prony.g.is_empty() {
+            let strain = (f.transpose() * f - Mat3::identity()) * 0.5;
+            let de = strain - history.strain;
+            history.strain = strain;
+            let s_v = prony.advance_with(&mut history.prony, &de, prony_step);
+            tau += f * s_v * f.transpose();
+        }
+    }
+    // velocity gradient L = Ḟ F⁻¹: its trace drives the bulk viscosity, its
+    // symmetric part D the foam's material viscosity
+    let f_inv = f.try_inverse().ok_or(j)?;
+    let mut f_dot = Mat3::zeros();
+    for a in 0..8 {
+        f_dot += v[a] * reference.grad[a].transpose();
+    }
+    let l_vel = f_dot * f_inv;
+    let rate = l_vel.trace();
+    let volume = j * reference.volume;
+    let length = dilatational_length(reference, &f_inv);
+    let c = (modulus / part.density).sqrt();
+    let mut q_speed = 0.0;
+    // The foam works in nominal stress: its stiffness is tangent · V₀Σ|Bₐ|² with the
+    // reference gradients, so its step length is the reference one (a crushed felt
+    // element is thin, but no stiffer per unit reference length than its tangent).
+    let mut step_length = length;
+    if let Material::Foam(foam) = &part.material {
+        step_length = reference.reference_length;
+        if foam.viscosity > 0.0 || foam.viscosity_quadratic > 0.0 {
+            let d = (l_vel + l_vel.transpose()) * 0.5;
+            let (sigma, power, eta) = foam.viscous_stress(&d);
+            tau += sigma * j;
+            out.viscous_power += power * volume;
+            // a viscous stress η D damps the dilatational mode with ζ = q/c,
+            // q = η J l₀/(ρ₀ l²) (l₀, l: reference and current lengths; = η/(ρ₀ l)
+            // in uniaxial compression), and the step is l₀/(q + √(q² + c²))
+            q_speed += eta * j * step_length / (part.density * length * length);
+        }
+    }
+    if rate < 0.0 {
+        let q = part.density * length * (part.bulk_quadratic * part.bulk_quadratic * length * rate * rate - part.bulk_linear * c * rate);
+        tau -= Mat3::identity() * (j * q);
+        out.viscous_power += -q * rate * volume;
+        q_speed += part.bulk_linear * c + part.bulk_quadratic * part.bulk_quadratic * length * rate.abs();
+    }
+    out.dt = step_length / (q_speed + (q_speed * q_speed + c * c).sqrt());
+    let p = tau * f_inv.transpose();
+    *force = [Vec3::zeros(); 8];
+    reference.stress_forces(&p, force);
+    // Hourglass moduli: the rubber's instantaneous ones (E = 3G, nearly
+    // incompressible); a crushed foam is far stiffer than its initial modulus, so
+    // it uses its current loading tangent (ν ≈ 0: G = E/2).
+    let (hg_young, hg_shear) = match &part.material {
+        Material::Foam(_) => (modulus, 0.5 * modulus),
+        Material::Rubber { .. } => (3.0 * part.shear_modulus(), part.shear_modulus()),
+    };
+    out.hourglass_energy = reference.hourglass_forces(x, hg_young, hg_shear, part.hourglass_coef, &mut history.hourglass, force);
+    Ok(out)
+}
