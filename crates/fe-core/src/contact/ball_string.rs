@@ -114,6 +114,16 @@ pub struct BallStringState {
     pub point_history: TangentialHistory,
     /// Friction energy dissipated so far [J].
     pub dissipated: f64,
+    /// Built with the candidates: the faces that `point_candidates` names (ascending),
+    /// the slot in that list of each pair's face, and the bounds of each element's
+    /// run of pairs; a step then shapes each face once, not once per pair.
+    pub point_faces: Vec<u32>,
+    pub point_slots: Vec<u32>,
+    pub point_runs: Vec<(u32, u32)>,
+    /// Per-step scratch, kept to spare the allocations.
+    face_shapes: Vec<FaceShape>,
+    near: Vec<Nearest>,
+    points: Vec<Point>,
 }
 
 impl BallStringState {
@@ -126,6 +136,12 @@ impl BallStringState {
             node_history: TangentialHistory::default(),
             point_history: TangentialHistory::default(),
             dissipated: 0.0,
+            point_faces: Vec::new(),
+            point_slots: Vec::new(),
+            point_runs: Vec::new(),
+            face_shapes: Vec::new(),
+            near: Vec::new(),
+            points: Vec::new(),
         }
     }
 }
@@ -155,65 +171,137 @@ fn rebuild(cables: &Cables, bs: &BallStringContact, st: &mut BallStringState, x:
     st.node_candidates.search(&segments, &nodes, |_, _| true);
     st.point_candidates.search(&faces, &segments, |_, _| true);
     st.verlet.built(x, watched(cables, bs));
+    let pairs = &st.point_candidates.pairs;
+    st.point_faces.clear();
+    st.point_faces.extend(pairs.iter().map(|p| p[1]));
+    st.point_faces.sort_unstable();
+    st.point_faces.dedup();
+    let mut slot = vec![u32::MAX; bs.ball_faces.len()];
+    for (k, &f) in st.point_faces.iter().enumerate() {
+        slot[f as usize] = k as u32;
+    }
+    st.point_slots.clear();
+    st.point_slots.extend(pairs.iter().map(|p| slot[p[1] as usize]));
+    st.point_runs.clear();
+    let mut start = 0;
+    while start < pairs.len() {
+        let e = pairs[start][0];
+        let end = start + pairs[start..].iter().take_while(|p| p[0] == e).count();
+        st.point_runs.push((start as u32, end as u32));
+        start = end;
+    }
 }
 
-/// Closest point of a quad face (four triangles about its centroid) to `p`:
-/// (distance, outward triangle normal, weights of the quad's four nodes).
-fn closest_on_face(p: Vec3, q: [Vec3; 4]) -> (f64, Vec3, [f64; 4]) {
-    let c = (q[0] + q[1] + q[2] + q[3]) * 0.25;
-    let mut best = (f64::INFINITY, Vec3::z(), [0.25; 4]);
+/// A ball face at the step's positions: its nodes, centroid, and the largest
+/// centroid–node distance [m], which bounds every point of the face.
+#[derive(Debug, Clone, Copy)]
+struct FaceShape {
+    quad: [Vec3; 4],
+    centre: Vec3,
+    rho: f64,
+}
+
+impl FaceShape {
+    fn of(bs: &BallStringContact, x: &[Vec3], f: u32) -> Self {
+        let quad = bs.ball_faces[f as usize].map(|n| x[n as usize]);
+        let centre = (quad[0] + quad[1] + quad[2] + quad[3]) * 0.25;
+        let rho = quad.iter().map(|q| (q - centre).norm()).fold(0.0, f64::max);
+        Self { quad, centre, rho }
+    }
+}
+
+/// Farthest [m] a point of a string of radius `r` [m] can be from its closest face
+/// and still be pushed by it (pass 2: depth in [r − depth_limit, r), lateral ≤ r,
+/// so distance² = depth² + lateral² ≤ max(depth_limit − r, r)² + r²), with a
+/// margin far above the rounding of the distance as each side computes it.
+fn contact_reach(depth_limit: f64, r: f64) -> f64 {
+    let depth = (depth_limit - r).max(r);
+    (depth * depth + r * r).sqrt() * (1.0 + 1e-9) + 1e-9
+}
+
+/// Closest point of a quad face (four triangles about its centroid `c`) to `p`:
+/// (distance, outward triangle normal, weights of the quad's four nodes), from the
+/// first triangle at the least distance.
+fn closest_on_face(p: Vec3, q: [Vec3; 4], c: Vec3) -> (f64, Vec3, [f64; 4]) {
+    let weights: [[f64; 3]; 4] = std::array::from_fn(|k| point_triangle(p, c, q[k], q[(k + 1) % 4]));
+    let squared: [f64; 4] = std::array::from_fn(|k| {
+        let w = weights[k];
+        (p - (c * w[0] + q[k] * w[1] + q[(k + 1) % 4] * w[2])).norm_squared()
+    });
+    let least = squared.iter().copied().fold(f64::INFINITY, |m, d| if d < m { d } else { m });
+    // the root is monotone, so only a triangle within rounding of the least squared
+    // distance can share the least distance; the first of those wins, as in a scan
+    // of the roots of all four
+    let mut best: Option<(f64, usize)> = None;
     for k in 0..4 {
-        let (a, b) = (q[k], q[(k + 1) % 4]);
-        let w = point_triangle(p, c, a, b);
-        let cp = c * w[0] + a * w[1] + b * w[2];
-        let d = (p - cp).norm();
-        if d < best.0 {
-            let n = (a - c).cross(&(b - c));
-            let mut weights = [0.25 * w[0]; 4];
-            weights[k] += w[1];
-            weights[(k + 1) % 4] += w[2];
-            best = (d, n.normalize(), weights);
+        if squared[k] <= least * (1.0 + 1e-12) {
+            let d = squared[k].sqrt();
+            if best.map_or(true, |(bd, _)| d < bd) {
+                best = Some((d, k));
+            }
         }
     }
-    best
+    let Some((d, k)) = best else {
+        return (f64::INFINITY, Vec3::z(), [0.25; 4]);
+    };
+    let (a, b, w) = (q[k], q[(k + 1) % 4], weights[k]);
+    let n = (a - c).cross(&(b - c));
+    let mut face_weights = [0.25 * w[0]; 4];
+    face_weights[k] += w[1];
+    face_weights[(k + 1) % 4] += w[2];
+    (d, n.normalize(), face_weights)
 }
 
 /// A contact point of pass 2: (key, distance [m], element, position along it [-],
 /// face, outward face normal, weights of the face's four nodes).
 type Point = (u64, f64, usize, f64, usize, Vec3, [f64; 4]);
 
+/// The closest segment of one string to a ball node in pass 1: (key, distance [m],
+/// node, element, position along it [-]).
+type Nearest = (u64, f64, usize, usize, f64);
+
 /// The closest face (within `reach` [m]) of each contact point of one element, from
-/// its candidate pairs `run` (element, face), in point order.
-fn closest_faces(cables: &Cables, bs: &BallStringContact, x: &[Vec3], run: &[[u32; 2]], reach: f64) -> Vec<Point> {
+/// its candidate pairs `run` (element, face) with their faces' `slots` in `shapes`,
+/// in point order. `order` is scratch.
+#[allow(clippy::too_many_arguments)]
+fn closest_faces(
+    cables: &Cables,
+    bs: &BallStringContact,
+    x: &[Vec3],
+    run: &[[u32; 2]],
+    slots: &[u32],
+    shapes: &[FaceShape],
+    reach: f64,
+    order: &mut Vec<(f64, usize)>,
+    points: &mut Vec<Point>,
+) {
     let per = bs.points_per_element;
     let e = run[0][0] as usize;
     let [a, b] = cables.cable_nodes[e].map(|n| x[n as usize]);
-    // (face, its nodes' positions, centroid, largest centroid-node distance [m])
-    let faces: Vec<(usize, [Vec3; 4], Vec3, f64)> = run
-        .iter()
-        .map(|&[_, f]| {
-            let quad = bs.ball_faces[f as usize].map(|n| x[n as usize]);
-            let c = (quad[0] + quad[1] + quad[2] + quad[3]) * 0.25;
-            let rho = quad.iter().map(|q| (q - c).norm()).fold(0.0, f64::max);
-            (f as usize, quad, c, rho)
-        })
-        .collect();
-    let mut order: Vec<(f64, usize)> = Vec::with_capacity(faces.len());
-    let mut points = Vec::with_capacity(per);
     for j in 0..per {
         let s = j as f64 / per as f64;
         let p = a + (b - a) * s;
         order.clear();
-        order.extend(faces.iter().enumerate().map(|(k, &(_, _, c, rho))| ((p - c).norm() - rho, k)));
+        for (k, &slot) in slots.iter().enumerate() {
+            let face = &shapes[slot as usize];
+            let v = p - face.centre;
+            // a squared test, slack enough to keep every face whose bound below is
+            // within reach, spares the root of the faces out of reach
+            let limit = (reach + face.rho) * (1.0 + 1e-9);
+            if v.norm_squared() <= limit * limit {
+                order.push((v.norm() - face.rho, k));
+            }
+        }
         // bounds ascending, ties by face (the run is in face order)
         order.sort_unstable_by(|u, v| u.0.total_cmp(&v.0).then(u.1.cmp(&v.1)));
         let mut best: Option<(f64, usize, Vec3, [f64; 4])> = None;
-        for &(bound, k) in &order {
+        for &(bound, k) in order.iter() {
             if bound > reach || best.is_some_and(|(d, ..)| bound > d) {
                 break;
             }
-            let (f, quad, ..) = faces[k];
-            let (d, n, w) = closest_on_face(p, quad);
+            let f = run[k][1] as usize;
+            let face = &shapes[slots[k] as usize];
+            let (d, n, w) = closest_on_face(p, face.quad, face.centre);
             if d <= reach && best.map_or(true, |(bd, bf, ..)| d < bd || (d == bd && f < bf)) {
                 best = Some((d, f, n, w));
             }
@@ -222,7 +310,6 @@ fn closest_faces(cables: &Cables, bs: &BallStringContact, x: &[Vec3], run: &[[u3
             points.push(((e * per + j) as u64, d, e, s, f, n, w));
         }
     }
-    points
 }
 
 /// Ball–string contact forces [N] into `force` at positions `x` [m], with the
@@ -247,7 +334,8 @@ pub fn ball_string_forces(
     // The pairs are sorted by (node, element) and a string's elements are consecutive,
     // so the candidates of one (node, string) are one run: keep its closest segment
     // (ties: the lower element) without sorting every candidate.
-    let mut near: Vec<(u64, f64, usize, usize, f64)> = Vec::new();
+    let mut near = std::mem::take(&mut st.near);
+    near.clear();
     for &[q, e] in &st.node_candidates.pairs {
         let (i, e) = (bs.ball_nodes[q as usize] as usize, e as usize);
         let [a, b] = cables.cable_nodes[e].map(|n| x[n as usize]);
@@ -308,6 +396,7 @@ pub fn ball_string_forces(
         t.active += 1;
     }
     st.node_history.commit();
+    st.near = near;
 
     // pass 2: points along the strings against the ball's faces, the closest face of
     // each point. The pairs are sorted by (element, face), so an element's faces are
@@ -315,26 +404,39 @@ pub fn ball_string_forces(
     // the points come out in key order. Every point of a face lies within `rho` of its
     // centroid c, so |p - c| - rho bounds the distance from below: the faces are tried
     // nearest bound first and the search stops at a bound past the best distance, or
-    // past `reach`, beyond which no face can touch the point (|depth| < depth_limit and
-    // lateral < r below). The chosen face and its distance are those of a full search.
+    // past the element's reach, beyond which no face can push the point (see
+    // `contact_reach`). A point whose closest face lies out of reach would be passed
+    // over below anyway, so the contacts and their faces are those of a full search.
     let per = bs.points_per_element;
-    let reach = bs.depth_limit + 2.0 * cables.strings.iter().map(|s| s.diameter).fold(0.0, f64::max);
+    let search_reach = bs.depth_limit + 2.0 * cables.strings.iter().map(|s| s.diameter).fold(0.0, f64::max);
+    let mut shapes = std::mem::take(&mut st.face_shapes);
+    shapes.clear();
+    shapes.extend(st.point_faces.iter().map(|&f| FaceShape::of(bs, x, f)));
     let pairs = &st.point_candidates.pairs;
-    let mut runs: Vec<(usize, usize)> = Vec::new();
-    let mut start = 0;
-    while start < pairs.len() {
-        let e = pairs[start][0];
-        let end = start + pairs[start..].iter().take_while(|p| p[0] == e).count();
-        runs.push((start, end));
-        start = end;
-    }
-    // the runs are independent; collected in run order, so the list (and every
+    let slots = &st.point_slots;
+    let mut points = std::mem::take(&mut st.points);
+    points.clear();
+    // the runs are independent; gathered in run order, so the list (and every
     // force sum below) is the same for any thread count
-    let points: Vec<_> = runs
+    let found: Vec<Vec<Point>> = st
+        .point_runs
         .par_iter()
-        .map(|&(start, end)| closest_faces(cables, bs, x, &pairs[start..end], reach))
-        .collect::<Vec<_>>()
-        .concat();
+        .with_min_len(8)
+        .fold(
+            || (Vec::new(), Vec::new()),
+            |(mut order, mut found), &(start, end)| {
+                let (start, end) = (start as usize, end as usize);
+                let reach = contact_reach(bs.depth_limit, cables.radius(pairs[start][0] as usize)).min(search_reach);
+                closest_faces(cables, bs, x, &pairs[start..end], &slots[start..end], &shapes, reach, &mut order, &mut found);
+                (order, found)
+            },
+        )
+        .map(|(_, found)| found)
+        .collect();
+    for f in found {
+        points.extend(f);
+    }
+    st.face_shapes = shapes;
     for &(k_id, _, e, s, f, n, w) in &points {
         let [a, b] = cables.cable_nodes[e].map(|i| i as usize);
         let p = x[a] * (1.0 - s) + x[b] * s;
@@ -375,5 +477,125 @@ pub fn ball_string_forces(
         t.active += 1;
     }
     st.point_history.commit();
+    st.points = points;
     t
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::fixtures::{BallFixture, StringGridFixture};
+    use crate::solver::{run, RunOptions};
+
+    /// The closest point of a face as a scan of all four triangles' distances finds it.
+    fn closest_on_face_by_scan(p: Vec3, q: [Vec3; 4]) -> (f64, Vec3, [f64; 4]) {
+        let c = (q[0] + q[1] + q[2] + q[3]) * 0.25;
+        let mut best = (f64::INFINITY, Vec3::z(), [0.25; 4]);
+        for k in 0..4 {
+            let (a, b) = (q[k], q[(k + 1) % 4]);
+            let w = point_triangle(p, c, a, b);
+            let d = (p - (c * w[0] + a * w[1] + b * w[2])).norm();
+            if d < best.0 {
+                let mut weights = [0.25 * w[0]; 4];
+                weights[k] += w[1];
+                weights[(k + 1) % 4] += w[2];
+                best = (d, (a - c).cross(&(b - c)).normalize(), weights);
+            }
+        }
+        best
+    }
+
+    #[test]
+    fn face_distance_from_squares_matches_the_scan_of_roots_bit_for_bit() {
+        // a warped quad, and points off its faces, edges, corners and on the
+        // diagonals shared by two triangles (where the distances tie)
+        let q = [Vec3::new(0.0, 0.0, 0.0), Vec3::new(1e-2, 0.0, 1e-3), Vec3::new(1.1e-2, 0.9e-2, 0.0), Vec3::new(-1e-3, 1e-2, -1e-3)];
+        let c = (q[0] + q[1] + q[2] + q[3]) * 0.25;
+        let mut seed = 0x2545_f491_4f6c_dd1d_u64;
+        let mut unit = || {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            (seed >> 11) as f64 / (1u64 << 53) as f64
+        };
+        for i in 0..20_000 {
+            let p = if i % 2 == 0 {
+                Vec3::new(unit() * 1.6e-2 - 3e-3, unit() * 1.6e-2 - 3e-3, unit() * 8e-3 - 4e-3)
+            } else {
+                let k = i / 2 % 4;
+                c + (q[k] - c) * unit() + Vec3::z() * (unit() * 4e-3 - 2e-3)
+            };
+            let fast = closest_on_face(p, q, c);
+            let scan = closest_on_face_by_scan(p, q);
+            assert_eq!(fast.0.to_bits(), scan.0.to_bits(), "distance at {p:?}");
+            assert_eq!(fast.1, scan.1, "normal at {p:?}");
+            assert_eq!(fast.2, scan.2, "weights at {p:?}");
+        }
+    }
+
+    /// Whether pass 2 pushes point `j` of element `e` off `face` (its test, verbatim).
+    fn pushes(cables: &Cables, bs: &BallStringContact, x: &[Vec3], e: usize, s: f64, f: usize, n: Vec3, w: [f64; 4]) -> bool {
+        let [a, b] = cables.cable_nodes[e].map(|i| i as usize);
+        let p = x[a] * (1.0 - s) + x[b] * s;
+        let face = bs.ball_faces[f].map(|i| i as usize);
+        let cp: Vec3 = (0..4).map(|k| x[face[k]] * w[k]).sum();
+        let r = cables.radius(e);
+        let d = p - cp;
+        let depth = d.dot(&n);
+        let gap = depth - r;
+        let lateral = (d - n * depth).norm();
+        !(gap >= 0.0 || gap < -bs.depth_limit || lateral > r)
+    }
+
+    #[test]
+    fn pruned_face_search_finds_the_contacts_of_a_full_search() {
+        let ball = BallFixture { cells: 4, prony_scale: 4.0, ..Default::default() };
+        let (model, _, mut st) = StringGridFixture { ball, ..Default::default() }.launched(20.0, 40.0, 200.0);
+        let (cables, bs) = (model.cables.as_ref().unwrap(), model.ball_string.as_ref().unwrap());
+        let mut checked = 0;
+        let mut pushed = 0;
+        for end_time in [2e-4, 6e-4, 1e-3] {
+            run(&model, &mut st, &RunOptions { end_time, ..Default::default() }).expect("impact runs");
+            let bst = st.ball_string.as_ref().unwrap();
+            let x = &st.node_x;
+            let pairs = &bst.point_candidates.pairs;
+            let shapes: Vec<FaceShape> = bst.point_faces.iter().map(|&f| FaceShape::of(bs, x, f)).collect();
+            let search_reach = bs.depth_limit + 2.0 * cables.strings.iter().map(|s| s.diameter).fold(0.0, f64::max);
+            let per = bs.points_per_element;
+            for &(start, end) in &bst.point_runs {
+                let (start, end) = (start as usize, end as usize);
+                let run = &pairs[start..end];
+                let e = run[0][0] as usize;
+                let reach = contact_reach(bs.depth_limit, cables.radius(e)).min(search_reach);
+                let mut fast = Vec::new();
+                closest_faces(cables, bs, x, run, &bst.point_slots[start..end], &shapes, reach, &mut Vec::new(), &mut fast);
+                let fast: Vec<Point> = fast.into_iter().filter(|&(_, _, e, s, f, n, w)| pushes(cables, bs, x, e, s, f, n, w)).collect();
+                // every face of the run, every triangle, no bound: the least distance
+                // within the search reach, ties to the lower face
+                let [a, b] = cables.cable_nodes[e].map(|n| x[n as usize]);
+                let full: Vec<Point> = (0..per)
+                    .filter_map(|j| {
+                        let s = j as f64 / per as f64;
+                        let p = a + (b - a) * s;
+                        let mut best: Option<(f64, usize, Vec3, [f64; 4])> = None;
+                        for &[_, f] in run {
+                            let (d, n, w) = closest_on_face_by_scan(p, bs.ball_faces[f as usize].map(|n| x[n as usize]));
+                            if d <= search_reach && best.map_or(true, |(bd, ..)| d < bd) {
+                                best = Some((d, f as usize, n, w));
+                            }
+                        }
+                        best.map(|(d, f, n, w)| ((e * per + j) as u64, d, e, s, f, n, w))
+                    })
+                    .filter(|&(_, _, e, s, f, n, w)| pushes(cables, bs, x, e, s, f, n, w))
+                    .collect();
+                assert_eq!(fast.len(), full.len(), "element {e}");
+                for (u, v) in fast.iter().zip(&full) {
+                    assert_eq!((u.0, u.1.to_bits(), u.2, u.3.to_bits(), u.4, u.5, u.6), (v.0, v.1.to_bits(), v.2, v.3.to_bits(), v.4, v.5, v.6));
+                }
+                checked += per;
+                pushed += full.len();
+            }
+        }
+        assert!(checked > 100 && pushed > 10, "{checked} points checked, {pushed} pushed");
+    }
 }
