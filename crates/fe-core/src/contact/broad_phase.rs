@@ -9,7 +9,7 @@
 //! valid until some node has moved half the skin since it was built (a Verlet
 //! list), so the search runs every few steps, not every step.
 
-use parry3d_f64::bounding_volume::Aabb;
+use parry3d_f64::bounding_volume::{Aabb, BoundingVolume};
 use parry3d_f64::math::Vector;
 use parry3d_f64::partitioning::{Bvh, BvhBuildStrategy};
 
@@ -57,14 +57,28 @@ impl Candidates {
 
     /// Every pair (q, p) with `queries[q]` overlapping `primitives[p]` and `accept(q, p)`,
     /// sorted, so the contact passes visit them in the same order on every run.
+    /// Only the primitives that overlap the box around every query go into the tree,
+    /// and only the queries that overlap the box around those are looked up: a box
+    /// that misses the other side's hull overlaps none of its boxes, and building
+    /// the tree is the dearest part of a search (the ball covers a few of the
+    /// strings, and the strings a slice of the ball).
     pub fn search(&mut self, primitives: &[Aabb], queries: &[Aabb], accept: impl Fn(u32, u32) -> bool) {
-        let tree = Bvh::from_leaves(BvhBuildStrategy::Binned, primitives);
+        let hull = |boxes: &mut dyn Iterator<Item = &Aabb>| boxes.fold(Aabb::new_invalid(), |h, b| h.merged(b));
+        let query_hull = hull(&mut queries.iter());
+        let kept: Vec<u32> = (0..primitives.len() as u32).filter(|&p| primitives[p as usize].intersects(&query_hull)).collect();
+        let kept_boxes: Vec<Aabb> = kept.iter().map(|&p| primitives[p as usize]).collect();
+        let kept_hull = hull(&mut kept_boxes.iter());
+        let tree = Bvh::from_leaves(BvhBuildStrategy::Binned, &kept_boxes);
         loop {
             self.pairs.clear();
             self.overflow = false;
-            if !primitives.is_empty() {
+            if !kept.is_empty() {
                 for (q, b) in queries.iter().enumerate() {
-                    for p in tree.intersect_aabb(b) {
+                    if !b.intersects(&kept_hull) {
+                        continue;
+                    }
+                    for leaf in tree.intersect_aabb(b) {
+                        let p = kept[leaf as usize];
                         if accept(q as u32, p) {
                             self.push([q as u32, p]);
                         }
@@ -125,6 +139,31 @@ mod tests {
         assert!(c.pairs.windows(2).all(|w| w[0] < w[1]));
         let brute: usize = (0..50i32).map(|q| (0..50i32).filter(|p| (q - p).abs() <= 1).count()).sum();
         assert_eq!(c.pairs.len(), brute);
+    }
+
+    #[test]
+    fn search_past_the_hulls_finds_the_pairs_of_a_brute_force_scan() {
+        // a line of primitives and a cloud of queries that covers part of it and
+        // strays off it, so some of each side miss the other side's hull
+        let prims: Vec<Aabb> = (0..60).map(|i| aabb_of(&[Vec3::new(i as f64 * 1e-3, 0.0, 0.0), Vec3::new(i as f64 * 1e-3 + 5e-4, 2e-4, 0.0)], 1e-4)).collect();
+        let queries: Vec<Aabb> = (0..80)
+            .map(|i| {
+                let t = i as f64;
+                aabb_of(&[Vec3::new(2e-2 + 4e-4 * t, 1e-3 * (0.37 * t).sin(), 6e-4 * (0.23 * t).cos())], 3e-4)
+            })
+            .collect();
+        let mut c = Candidates::with_capacity(8);
+        c.search(&prims, &queries, |q, p| (q + p) % 3 != 0);
+        let mut brute = Vec::new();
+        for (q, b) in queries.iter().enumerate() {
+            for (p, a) in prims.iter().enumerate() {
+                if b.intersects(a) && (q + p) % 3 != 0 {
+                    brute.push([q as u32, p as u32]);
+                }
+            }
+        }
+        assert!(!brute.is_empty() && brute.len() < queries.len() * 3);
+        assert_eq!(c.pairs, brute);
     }
 
     #[test]
