@@ -18,6 +18,7 @@ use crate::{Mat3, Vec3};
 /// Eigenvalues (ascending, up to rounding where two coincide) and the matching
 /// right-handed unit eigenvectors (columns) of the symmetric matrix `a` (only its
 /// upper triangle is read).
+#[inline(always)]
 pub fn sym_eigen(a: &Mat3) -> ([f64; 3], Mat3) {
     let (a00, a01, a02, a11, a12, a22) = (a[(0, 0)], a[(0, 1)], a[(0, 2)], a[(1, 1)], a[(1, 2)], a[(2, 2)]);
     // scale to unit size so that no product below over- or underflows
@@ -72,6 +73,7 @@ pub fn sym_eigen(a: &Mat3) -> ([f64; 3], Mat3) {
 /// it to an ulp. The other two are the roots of the remaining quadratic; they lose
 /// half their digits where they coincide, as the trigonometric ones do, which the
 /// eigenvectors tolerate and the Rayleigh quotients then repair.
+#[inline(always)]
 fn cubic_roots(h: f64) -> [f64; 3] {
     let s = h.abs();
     let mut r = 1.7321326590663835 + s * (0.3306607004416917 + s * (-0.0813823948457791 + s * 0.018639367794966707));
@@ -103,6 +105,7 @@ fn sorted_diagonal(d: [f64; 3], scale: f64) -> ([f64; 3], Mat3) {
 
 /// Unit eigenvector of a simple eigenvalue `lambda`: the largest cross product of
 /// two rows of A − λI (they span the plane orthogonal to it).
+#[inline(always)]
 fn isolated_vector(a: &Mat3, lambda: f64) -> Vec3 {
     let r0 = Vec3::new(a[(0, 0)] - lambda, a[(0, 1)], a[(0, 2)]);
     let r1 = Vec3::new(a[(0, 1)], a[(1, 1)] - lambda, a[(1, 2)]);
@@ -120,6 +123,7 @@ fn isolated_vector(a: &Mat3, lambda: f64) -> Vec3 {
 
 /// Unit eigenvector for `lambda` orthogonal to the unit eigenvector `v0`: solve the
 /// 2×2 eigenproblem of A − λI restricted to the plane orthogonal to `v0`.
+#[inline(always)]
 fn complement_vector(a: &Mat3, v0: &Vec3, lambda: f64) -> Vec3 {
     let (u, w) = orthonormal_complement(v0);
     let au = a * u;
@@ -149,6 +153,7 @@ fn complement_vector(a: &Mat3, v0: &Vec3, lambda: f64) -> Vec3 {
 }
 
 /// Two unit vectors completing the unit vector `v` to an orthonormal basis.
+#[inline(always)]
 fn orthonormal_complement(v: &Vec3) -> (Vec3, Vec3) {
     let u = if v.x.abs() > v.y.abs() {
         Vec3::new(-v.z, 0.0, v.x) / (v.x * v.x + v.z * v.z).sqrt()

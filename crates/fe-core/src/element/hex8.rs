@@ -94,7 +94,7 @@ pub const SUM_MODES: [usize; 4] = [6, 5, 3, 7];
 /// component) gives all eight, where separate walks over the nodes cost 56. The
 /// nodes enter in the binary order of their corners (node 2 is corner +,+,−, i.e.
 /// 3; node 3 is 2; likewise 6 and 7).
-#[inline]
+#[inline(always)]
 pub fn corner_sums(y: &[Vec3; 8]) -> CornerSums {
     std::array::from_fn(|k| {
         let [a0, a1, a2, a3, a4, a5, a6, a7] = [y[0][k], y[1][k], y[3][k], y[2][k], y[4][k], y[5][k], y[7][k], y[6][k]];
@@ -105,7 +105,7 @@ pub fn corner_sums(y: &[Vec3; 8]) -> CornerSums {
 }
 
 /// Entry `s` of the sums as a vector.
-#[inline]
+#[inline(always)]
 pub fn corner_sum(sums: &CornerSums, s: usize) -> Vec3 {
     Vec3::new(sums[0][s], sums[1][s], sums[2][s])
 }
@@ -113,7 +113,7 @@ pub fn corner_sum(sums: &CornerSums, s: usize) -> Vec3 {
 /// Σ_α yᵅ Γᵅₐ for every node a, the distribution of coefficients `y` on the
 /// hourglass base vectors: the transposed butterfly of [`corner_sums`] with only
 /// the four hourglass entries non-zero (14 additions per component, not 32).
-#[inline]
+#[inline(always)]
 pub fn hourglass_spread(y: &[Vec3; 4]) -> [Vec3; 8] {
     let per_component: [[f64; 8]; 3] = std::array::from_fn(|k| {
         // base entries: ηζ → 6, ξζ → 5, ξη → 3, ξηζ → 7
@@ -132,6 +132,7 @@ fn half_axes(x: &[Vec3; 8]) -> [Vec3; 3] {
 }
 
 /// Orthonormal element axes from the half-length vectors (Gram–Schmidt, ξ first).
+#[inline(always)]
 fn element_axes(h: &[Vec3; 3]) -> [Vec3; 3] {
     let e0 = h[0].normalize();
     let e1 = (h[1] - e0 * e0.dot(&h[1])).normalize();
@@ -230,6 +231,7 @@ impl HexReference {
     }
 
     /// F = Σ xₐ ⊗ Bₐ and its rate Ḟ = Σ vₐ ⊗ Bₐ in one walk over the nodes.
+    #[inline(always)]
     pub fn gradients(&self, x: &[Vec3; 8], v: &[Vec3; 8]) -> (Mat3, Mat3) {
         let mut f = Mat3::zeros();
         let mut f_dot = Mat3::zeros();
@@ -245,6 +247,7 @@ impl HexReference {
     /// update, from the deformation gradient `f` and the nodes' [`corner_sums`]
     /// (qᵅ = (Σₐ xₐΓᵅₐ − F hᵅ)/8). Returns the generalised forces Qᵅ [N] as global
     /// vectors, for [`Self::nodal_forces`], and the hourglass energy [J].
+    #[inline(always)]
     pub fn hourglass_update(&self, f: &Mat3, sums: &CornerSums, e: f64, g: f64, coef: f64, hist: &mut HourglassHistory) -> ([Vec3; 4], f64) {
         // element_axes normalises, so the half axes' factor 1/8 drops out
         let axes = element_axes(&SUM_AXES.map(|s| corner_sum(sums, s)));
@@ -271,6 +274,7 @@ impl HexReference {
     /// `p` [Pa] and generalised hourglass forces `q_force` [N], written over
     /// `force`. With γᵅₐ = (Γᵅₐ − hᵅ·Bₐ)/8 both parts share one product per node,
     /// fₐ = −(V₀P − ⅛ Σ Qᵅ⊗hᵅ) Bₐ − ⅛ Σ QᵅΓᵅₐ, the last a [`hourglass_spread`].
+    #[inline(always)]
     pub fn nodal_forces(&self, p: &Mat3, q_force: &[Vec3; 4], force: &mut [Vec3; 8]) {
         let mut m = p * self.volume;
         for (q, h) in q_force.iter().zip(&self.hourglass_moment) {

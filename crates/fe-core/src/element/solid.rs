@@ -60,12 +60,14 @@ impl SolidBuffers {
 /// one-point hexahedron, and a step from volume / largest face area (the usual
 /// solid-element length) is √3 too long for a cube: a rubber ball diverges with it.
 /// Σₐ|F⁻ᵀBₐ|² = F⁻ᵀ : F⁻ᵀ(Σₐ Bₐ⊗Bₐ), one product instead of eight.
+#[inline(always)]
 fn dilatational_length(reference: &HexReference, f_inv_t: &Mat3) -> f64 {
     let sum = f_inv_t.dot(&(f_inv_t * reference.grad_gram));
     (2.0 * sum).sqrt().recip()
 }
 
 /// Principal stretches and spatial principal directions of F.
+#[inline(always)]
 fn principal(f: &Mat3) -> ([f64; 3], Mat3) {
     let (l2, vectors) = crate::sym3::sym_eigen(&(f * f.transpose()));
     ([l2[0].max(0.0).sqrt(), l2[1].max(0.0).sqrt(), l2[2].max(0.0).sqrt()], vectors)
@@ -73,6 +75,7 @@ fn principal(f: &Mat3) -> ([f64; 3], Mat3) {
 
 /// Cofactor matrix of F, columns f₁×f₂, f₂×f₀, f₀×f₁: F⁻ᵀ = cof F / J, and
 /// J = f₀·(f₁×f₂) from its first column.
+#[inline(always)]
 fn cofactor(f: &Mat3) -> Mat3 {
     let (c0, c1, c2) = (f.column(0), f.column(1), f.column(2));
     Mat3::from_columns(&[c1.cross(&c2), c2.cross(&c0), c0.cross(&c1)])
@@ -115,6 +118,7 @@ impl PartStep {
 /// [`hex_kernel`] with the part's constants of the step, which the pass evaluates
 /// once per part.
 #[allow(clippy::too_many_arguments)]
+#[inline(always)]
 pub fn hex_kernel_with(
     part: &Part,
     reference: &HexReference,
@@ -215,6 +219,73 @@ pub struct Inverted {
     pub volume_ratio: f64,
 }
 
+/// The signature of [`hex_kernel_with`].
+type Kernel = fn(&Part, &HexReference, &[Vec3; 8], &[Vec3; 8], &mut HexHistory, SolidOptions, &PartStep, &mut [Vec3; 8]) -> Result<HexOutput, f64>;
+
+/// Every element's `kernel` (in parallel), its forces into `buffers`; the
+/// lowest-numbered inverted element, whatever the thread count.
+#[allow(clippy::too_many_arguments)]
+fn element_pass<K>(model: &Model, x: &[Vec3], v: &[Vec3], history: &mut [HexHistory], buffers: &mut SolidBuffers, opts: SolidOptions, part_step: &[PartStep], kernel: K) -> Option<Inverted>
+where
+    K: Fn(&Part, &HexReference, &[Vec3; 8], &[Vec3; 8], &mut HexHistory, SolidOptions, &PartStep, &mut [Vec3; 8]) -> Result<HexOutput, f64> + Sync,
+{
+    buffers
+        .hex_force
+        .par_iter_mut()
+        .zip(buffers.hex_out.par_iter_mut())
+        .zip(history.par_iter_mut())
+        .enumerate()
+        .filter_map(|(e, ((force, out), hist))| {
+            let nodes = &model.hex_nodes[e];
+            let xe: [Vec3; 8] = std::array::from_fn(|a| x[nodes[a] as usize]);
+            let ve: [Vec3; 8] = std::array::from_fn(|a| v[nodes[a] as usize]);
+            let part_index = model.hex_part[e] as usize;
+            match kernel(&model.parts[part_index], &model.hex_ref[e], &xe, &ve, hist, opts, &part_step[part_index], force) {
+                Ok(o) => {
+                    *out = o;
+                    None
+                }
+                Err(j) => Some(Inverted { element: e, volume_ratio: j }),
+            }
+        })
+        .min_by_key(|bad| bad.element)
+}
+
+/// [`hex_kernel_with`] compiled for AVX2 (the kernel and what it calls are
+/// inlined into it). The wider registers and three-operand forms save most of the
+/// baseline's register copies; the arithmetic, and so every rounding, is the
+/// baseline's, since Rust never fuses a multiply and an add on its own: the
+/// results are bit-identical.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+#[allow(clippy::too_many_arguments)]
+fn hex_kernel_avx2(
+    part: &Part,
+    reference: &HexReference,
+    x: &[Vec3; 8],
+    v: &[Vec3; 8],
+    history: &mut HexHistory,
+    opts: SolidOptions,
+    step: &PartStep,
+    force: &mut [Vec3; 8],
+) -> Result<HexOutput, f64> {
+    hex_kernel_with(part, reference, x, v, history, opts, step, force)
+}
+
+/// The element pass with the fastest kernel this CPU runs.
+fn element_pass_dispatch(model: &Model, x: &[Vec3], v: &[Vec3], history: &mut [HexHistory], buffers: &mut SolidBuffers, opts: SolidOptions, part_step: &[PartStep]) -> Option<Inverted> {
+    #[cfg(target_arch = "x86_64")]
+    if std::is_x86_feature_detected!("avx2") {
+        return element_pass(model, x, v, history, buffers, opts, part_step, |p, r, xe, ve, h, o, s, f| {
+            // SAFETY: hex_kernel_avx2 differs from hex_kernel_with only in being
+            // compiled for AVX2, so calling it is sound exactly when the CPU
+            // running it has AVX2, which the runtime check above has established.
+            unsafe { hex_kernel_avx2(p, r, xe, ve, h, o, s, f) }
+        });
+    }
+    element_pass(model, x, v, history, buffers, opts, part_step, hex_kernel_with as Kernel)
+}
+
 /// Run every element (in parallel) and gather their forces into `node_force` [N].
 pub fn solid_forces(
     model: &Model,
@@ -226,27 +297,7 @@ pub fn solid_forces(
     node_force: &mut [Vec3],
 ) -> Result<(), Inverted> {
     let part_step: Vec<PartStep> = model.parts.iter().map(|p| PartStep::new(p, opts.dt)).collect();
-    // the lowest-numbered inverted element, whatever the thread count
-    let failure = buffers
-        .hex_force
-        .par_iter_mut()
-        .zip(buffers.hex_out.par_iter_mut())
-        .zip(history.par_iter_mut())
-        .enumerate()
-        .filter_map(|(e, ((force, out), hist))| {
-            let nodes = &model.hex_nodes[e];
-            let xe: [Vec3; 8] = std::array::from_fn(|a| x[nodes[a] as usize]);
-            let ve: [Vec3; 8] = std::array::from_fn(|a| v[nodes[a] as usize]);
-            let part_index = model.hex_part[e] as usize;
-            match hex_kernel_with(&model.parts[part_index], &model.hex_ref[e], &xe, &ve, hist, opts, &part_step[part_index], force) {
-                Ok(o) => {
-                    *out = o;
-                    None
-                }
-                Err(j) => Some(Inverted { element: e, volume_ratio: j }),
-            }
-        })
-        .min_by_key(|bad| bad.element);
+    let failure = element_pass_dispatch(model, x, v, history, buffers, opts, &part_step);
     if let Some(bad) = failure {
         return Err(bad);
     }
@@ -370,6 +421,45 @@ mod tests {
             }
         }
         assert!(compared > 1000, "only {compared} states compared");
+    }
+
+    /// The AVX2 build of the kernel rounds as the baseline one does: the pass is
+    /// bit-identical whichever the CPU picks.
+    #[cfg(target_arch = "x86_64")]
+    #[test]
+    fn avx2_kernel_is_bit_identical_to_the_baseline() {
+        if !std::is_x86_feature_detected!("avx2") {
+            return;
+        }
+        let model = fixtures::BallFixture { cells: 4, prony_scale: 4.0, ..Default::default() }.model();
+        let mut seed = 42_u64;
+        let mut rnd = move || {
+            seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            ((seed >> 11) as f64) / ((1u64 << 53) as f64) - 0.5
+        };
+        let x: Vec<Vec3> = model.node_x0.iter().map(|p| p * 1.02 + Vec3::new(rnd(), rnd(), rnd()) * 2e-4).collect();
+        let v: Vec<Vec3> = x.iter().map(|_| Vec3::new(rnd(), rnd(), rnd() - 30.0)).collect();
+        let opts = SolidOptions { dt: 1e-6, viscoelastic: true };
+        let part_step: Vec<PartStep> = model.parts.iter().map(|p| PartStep::new(p, opts.dt)).collect();
+        let mut runs = Vec::new();
+        for avx2 in [false, true] {
+            let mut history = vec![HexHistory::default(); model.hex_count()];
+            let mut buffers = SolidBuffers::new(&model);
+            for _ in 0..3 {
+                let failure = if avx2 {
+                    element_pass(&model, &x, &v, &mut history, &mut buffers, opts, &part_step, |p, r, xe, ve, h, o, s, f| {
+                        // SAFETY: AVX2 was detected above.
+                        unsafe { hex_kernel_avx2(p, r, xe, ve, h, o, s, f) }
+                    })
+                } else {
+                    element_pass(&model, &x, &v, &mut history, &mut buffers, opts, &part_step, hex_kernel_with as Kernel)
+                };
+                assert!(failure.is_none());
+            }
+            let bits: Vec<u64> = buffers.hex_force.iter().flatten().flat_map(|f| f.iter().map(|c| c.to_bits()).collect::<Vec<_>>()).chain(buffers.hex_out.iter().flat_map(|o| [o.dt, o.strain_energy, o.hourglass_energy, o.viscous_power, o.volume_ratio].map(f64::to_bits))).collect();
+            runs.push(bits);
+        }
+        assert!(runs[0] == runs[1]);
     }
 
     /// The fast kernel's forces equal minus the numerical derivative of its energy:

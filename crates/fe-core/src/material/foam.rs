@@ -49,6 +49,7 @@ const DENSE_LIMIT: f64 = 0.95;
 
 impl Foam {
     /// Loading-curve nominal stress [Pa] and tangent [Pa] at compressive strain `e`.
+    #[inline(always)]
     pub fn loading(&self, e: f64) -> (f64, f64) {
         if e <= 0.0 {
             return (self.modulus * e, self.modulus);
@@ -68,6 +69,7 @@ impl Foam {
     }
 
     /// Unloading factor φ for current compression `e` below the history maximum.
+    #[inline(always)]
     pub fn unloading_factor(&self, e: f64, e_max: f64) -> f64 {
         if e >= e_max || e_max <= 0.0 {
             return 1.0;
@@ -79,6 +81,7 @@ impl Foam {
     /// Principal Kirchhoff stresses [Pa] and the largest loading tangent [Pa] for
     /// principal stretches `lambda`, given the history maximum compression `e_max`
     /// (updated in place when the foam loads past it).
+    #[inline(always)]
     pub fn kirchhoff(&self, lambda: [f64; 3], e_max: &mut f64) -> ([f64; 3], f64) {
         let e_now = lambda.iter().map(|l| 1.0 - l).fold(f64::MIN, f64::max);
         let phi = self.unloading_factor(e_now, *e_max);
@@ -100,6 +103,7 @@ impl Foam {
     /// Viscous Cauchy stress [Pa] for the rate of deformation `d` [1/s], the power
     /// it dissipates per current volume [W/m³] (≥ 0), and the effective viscosity
     /// η + η₂‖D‖ [Pa·s] that bounds the stable step.
+    #[inline(always)]
     pub fn viscous_stress(&self, d: &crate::Mat3) -> (crate::Mat3, f64, f64) {
         let rate2 = d.norm_squared();
         let eta = self.viscosity + self.viscosity_quadratic * rate2.sqrt();
@@ -108,6 +112,7 @@ impl Foam {
 
     /// Energy per reference volume [J/m³] stored on the loading curve at strain `e`
     /// (trapezoid-free closed form of ∫₀ᵉ s de inside the curve's smooth range).
+    #[inline(always)]
     pub fn loading_energy(&self, e: f64) -> f64 {
         if e <= 0.0 {
             return 0.5 * self.modulus * e * e;

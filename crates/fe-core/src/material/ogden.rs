@@ -26,6 +26,7 @@ impl Ogden {
     /// [J/m³] for principal stretches `lambda` with J = λ₁λ₂λ₃.
     ///
     /// λ̄ₖ^α = exp(α ln λ̄ₖ).
+    #[inline(always)]
     pub fn kirchhoff(&self, lambda: [f64; 3]) -> ([f64; 3], f64) {
         let j = lambda[0] * lambda[1] * lambda[2];
         // ln λ̄ₖ = ⅓ ln(λₖ³/J), and λ̄₁λ̄₂λ̄₃ = 1: two logarithms, and two

@@ -48,6 +48,7 @@ impl Prony {
     }
 
     /// [`Prony::advance`] with the step's factors from [`Prony::step_factors`].
+    #[inline(always)]
     pub fn advance_with(&self, terms: &mut [Mat3; PRONY_MAX_TERMS], de: &Mat3, factors: &[(f64, f64); PRONY_MAX_TERMS]) -> Mat3 {
         let dev = de - Mat3::identity() * (de.trace() / 3.0);
         let mut total = Mat3::zeros();
