@@ -23,8 +23,8 @@ use crate::model::Model;
 use crate::probe::{History, Sample};
 use crate::state::State;
 use crate::{Mat3, Vec3};
-use rayon::prelude::*;
 use forces::{evaluate, evaluate_holding, Buffers, Forces, PassTotals};
+use rayon::prelude::*;
 use window::Window;
 
 /// Options of an impact run.
@@ -157,8 +157,15 @@ fn friction_dissipated(state: &State) -> f64 {
 
 /// `viscous_dt`: the time [s] over which the solid pass's viscous power was
 /// taken (the window just closed; 0 while the pass is held).
-/// `kinetic`: the nodes' kinetic energy [J] when already summed (`node_sweep`).
-fn update_energy(model: &Model, state: &mut State, t: &PassTotals, acc: &Accounts, viscous_dt: f64, kinetic: Option<f64>) {
+/// Kinetic energy of the free nodes [J]: held and frame-driven nodes carry none
+/// of their own, the frame's mass (its rigid body and modes) stands for theirs.
+fn node_kinetic(model: &Model, state: &State) -> f64 {
+    0.5 * (0..model.node_count()).filter(|&i| !model.node_fixed[i]).map(|i| model.node_mass[i] * state.node_v[i].norm_squared()).sum::<f64>()
+}
+
+/// Every account but the nodes' kinetic energy, which is summed only where the
+/// energy is read (`node_kinetic`: at the samples and at the end).
+fn update_energy(model: &Model, state: &mut State, t: &PassTotals, acc: &Accounts, viscous_dt: f64) {
     let dissipated = friction_dissipated(state);
     let external = load_work(model, &state.node_x, &acc.x_start);
     let (frame_kinetic, frame_elastic, frame_dissipated, frame_work) = match (&model.frame, &state.frame) {
@@ -169,11 +176,6 @@ fn update_energy(model: &Model, state: &mut State, t: &PassTotals, acc: &Account
         _ => (0.0, 0.0, 0.0, 0.0),
     };
     let e = &mut state.energy;
-    // held and frame-driven nodes carry no kinetic energy of their own: the frame's
-    // mass (its rigid body and modes) stands for theirs
-    e.kinetic = kinetic.unwrap_or_else(|| {
-        0.5 * (0..model.node_count()).filter(|&i| !model.node_fixed[i]).map(|i| model.node_mass[i] * state.node_v[i].norm_squared()).sum::<f64>()
-    });
     e.frame_kinetic = frame_kinetic;
     e.frame_elastic = frame_elastic;
     e.frame_dissipated = frame_dissipated;
@@ -196,34 +198,32 @@ fn update_energy(model: &Model, state: &mut State, t: &PassTotals, acc: &Account
 /// which their sums are added, do not depend on the thread count.
 const NODE_CHUNK: usize = 512;
 
+/// Fewest nodes for which the node loops run in parallel: below it (a ball
+/// alone) handing chunks to other threads costs more than it saves. Serial and
+/// parallel sweeps add the same chunk sums in the same order.
+const NODE_PARALLEL: usize = 8 * NODE_CHUNK;
+
 /// What one sweep over the nodes after an evaluation sums.
 struct NodeSweep {
     /// Trapezoid work of the contact forces over the step [J].
     work_contact: f64,
     /// Trapezoid work of the solid forces over the window just closed [J] (0 inside one).
     work_solid: f64,
-    /// Kinetic energy of the free nodes [J].
-    kinetic: f64,
-    /// Every position, velocity and force is finite.
+    /// Every position and velocity is finite (a force that is not makes the
+    /// velocity so at the next step).
     finite: bool,
 }
 
-/// One pass over the nodes for the works, the kinetic energy and the finite check
-/// (they read the same arrays), in fixed chunks summed in order. `contact_prev`:
+/// One pass over the nodes for the works and the finite check (they read the
+/// same arrays), in fixed chunks summed in order, in parallel where there are
+/// enough of them. `contact_prev`:
 /// the contact forces of the step before, replaced by this step's; `window`: when
 /// the ball's passes just ran, their forces before and the positions where they
 /// ran before (replaced by the current ones).
-fn node_sweep(
-    model: &Model,
-    state: &State,
-    forces: &Forces,
-    dx: &[Vec3],
-    contact_prev: &mut [Vec3],
-    window: Option<(&[Vec3], &mut [Vec3])>,
-) -> NodeSweep {
+fn node_sweep(state: &State, forces: &Forces, dx: &[Vec3], contact_prev: &mut [Vec3], window: Option<(&[Vec3], &mut [Vec3])>) -> NodeSweep {
     let finite = |v: &Vec3| v.x.is_finite() && v.y.is_finite() && v.z.is_finite();
     let chunk_sums = |start: usize, contact_prev: &mut [Vec3], slow_x: Option<&mut [Vec3]>, solid_prev: Option<&[Vec3]>| {
-        let mut sums = NodeSweep { work_contact: -0.0, work_solid: -0.0, kinetic: 0.0, finite: true };
+        let mut sums = NodeSweep { work_contact: -0.0, work_solid: -0.0, finite: true };
         let mut slow_x = slow_x;
         for (k, prev) in contact_prev.iter_mut().enumerate() {
             let i = start + k;
@@ -234,27 +234,32 @@ fn node_sweep(
                 sums.work_solid += 0.5 * (fs[k] + forces.solid[i]).dot(&(state.node_x[i] - xs[k]));
                 xs[k] = state.node_x[i];
             }
-            if !model.node_fixed[i] {
-                sums.kinetic += model.node_mass[i] * state.node_v[i].norm_squared();
-            }
-            sums.finite &= finite(&state.node_x[i]) && finite(&state.node_v[i]) && finite(&forces.total(i));
+            sums.finite &= finite(&state.node_x[i]) && finite(&state.node_v[i]);
         }
         sums
     };
+    let parallel = contact_prev.len() >= NODE_PARALLEL;
     let parts: Vec<NodeSweep> = match window {
-        Some((solid_prev, slow_x)) => contact_prev
+        Some((solid_prev, slow_x)) if parallel => contact_prev
             .par_chunks_mut(NODE_CHUNK)
             .zip(slow_x.par_chunks_mut(NODE_CHUNK))
             .zip(solid_prev.par_chunks(NODE_CHUNK))
             .enumerate()
             .map(|(c, ((cp, xs), fs))| chunk_sums(c * NODE_CHUNK, cp, Some(xs), Some(fs)))
             .collect(),
-        None => contact_prev.par_chunks_mut(NODE_CHUNK).enumerate().map(|(c, cp)| chunk_sums(c * NODE_CHUNK, cp, None, None)).collect(),
+        Some((solid_prev, slow_x)) => contact_prev
+            .chunks_mut(NODE_CHUNK)
+            .zip(slow_x.chunks_mut(NODE_CHUNK))
+            .zip(solid_prev.chunks(NODE_CHUNK))
+            .enumerate()
+            .map(|(c, ((cp, xs), fs))| chunk_sums(c * NODE_CHUNK, cp, Some(xs), Some(fs)))
+            .collect(),
+        None if parallel => contact_prev.par_chunks_mut(NODE_CHUNK).enumerate().map(|(c, cp)| chunk_sums(c * NODE_CHUNK, cp, None, None)).collect(),
+        None => contact_prev.chunks_mut(NODE_CHUNK).enumerate().map(|(c, cp)| chunk_sums(c * NODE_CHUNK, cp, None, None)).collect(),
     };
-    parts.into_iter().fold(NodeSweep { work_contact: -0.0, work_solid: -0.0, kinetic: 0.0, finite: true }, |a, b| NodeSweep {
+    parts.into_iter().fold(NodeSweep { work_contact: -0.0, work_solid: -0.0, finite: true }, |a, b| NodeSweep {
         work_contact: a.work_contact + b.work_contact,
         work_solid: a.work_solid + b.work_solid,
-        kinetic: a.kinetic + 0.5 * b.kinetic,
         finite: a.finite && b.finite,
     })
 }
@@ -262,6 +267,24 @@ fn node_sweep(
 /// Advance `state` through an impact. The state must already be prestressed
 /// (inflated) and given its initial velocities.
 pub fn run(model: &Model, state: &mut State, opts: &RunOptions) -> Result<RunOutput, SimulationError> {
+    on_pool_thread(|| run_here(model, state, opts))
+}
+
+/// Run `op` on a thread of rayon's pool. Called from any other thread, every
+/// parallel pass of every step would hand its work to the pool's threads and
+/// sleep until they finish, and the serial parts of the step would then share
+/// the cores with those threads still spinning for work: on 2 cores the
+/// integration and bookkeeping took 2-3 times as long. On a pool thread the loop
+/// takes part in its own passes.
+pub fn on_pool_thread<R: Send>(op: impl FnOnce() -> R + Send) -> R {
+    if rayon::current_thread_index().is_some() {
+        op()
+    } else {
+        rayon::scope(|_| op())
+    }
+}
+
+fn run_here(model: &Model, state: &mut State, opts: &RunOptions) -> Result<RunOutput, SimulationError> {
     let n = model.node_count();
     let mut buffers = Buffers::new(model);
     let mut forces = Forces::new(n);
@@ -324,7 +347,8 @@ pub fn run(model: &Model, state: &mut State, opts: &RunOptions) -> Result<RunOut
     let tension_of = |b: &Buffers| model.cables.as_ref().map_or(vec![], |c| string_tensions(c, &b.cable.cable_out));
     let string_tension_start = tension_of(&buffers);
     let mut string_tension_peak_change = vec![0.0; string_tension_start.len()];
-    update_energy(model, state, &totals, &acc, 0.0, None);
+    update_energy(model, state, &totals, &acc, 0.0);
+    state.energy.kinetic = node_kinetic(model, state);
     let energy0 = state.energy.total().abs().max(1e-12);
     let total0 = state.energy.total();
 
@@ -365,6 +389,7 @@ pub fn run(model: &Model, state: &mut State, opts: &RunOptions) -> Result<RunOut
         }
         // record at output times (the sample describes the state at `state.time`)
         if state.time >= next_output {
+            state.energy.kinetic = node_kinetic(model, state);
             let (cx, cv) = state.centre_of_mass(model);
             let extent = extent_along(model, &state.node_x, normal);
             if extent0 - extent > deformation_max {
@@ -431,6 +456,7 @@ pub fn run(model: &Model, state: &mut State, opts: &RunOptions) -> Result<RunOut
         }
         let separated = contact_made && opts.separation_time > 0.0 && state.time - last_contact_time >= opts.separation_time;
         if state.time >= opts.end_time || separated {
+            state.energy.kinetic = node_kinetic(model, state);
             break;
         }
 
@@ -456,20 +482,30 @@ pub fn run(model: &Model, state: &mut State, opts: &RunOptions) -> Result<RunOut
         let h = if state.step == 0 { 0.5 * dt } else { 0.5 * (dt_prev + dt) };
         {
             let (forces, slow_prev) = (&forces, &slow_prev);
-            state.node_v.par_iter_mut().zip(state.node_x.par_iter_mut()).zip(dx.par_iter_mut()).enumerate().with_min_len(NODE_CHUNK).for_each(
-                |(i, ((v, x), d))| {
-                    if model.node_fixed[i] {
-                        return;
-                    }
-                    let mut impulse = forces.fast_total(i) * h;
-                    if let Some(k) = kick {
-                        impulse += forces.slow_total(i) * k.new + slow_prev[i] * k.old;
-                    }
-                    *v += impulse / model.node_mass[i];
-                    *d = *v * dt;
-                    *x += *d;
-                },
-            );
+            let advance = |(i, ((v, x), d)): (usize, ((&mut Vec3, &mut Vec3), &mut Vec3))| {
+                if model.node_fixed[i] {
+                    return;
+                }
+                let mut impulse = forces.fast_total(i) * h;
+                if let Some(k) = kick {
+                    impulse += forces.slow_total(i) * k.new + slow_prev[i] * k.old;
+                }
+                *v += impulse / model.node_mass[i];
+                *d = *v * dt;
+                *x += *d;
+            };
+            if n >= NODE_PARALLEL {
+                state
+                    .node_v
+                    .par_iter_mut()
+                    .zip(state.node_x.par_iter_mut())
+                    .zip(dx.par_iter_mut())
+                    .enumerate()
+                    .with_min_len(NODE_CHUNK)
+                    .for_each(advance);
+            } else {
+                state.node_v.iter_mut().zip(state.node_x.iter_mut()).zip(dx.iter_mut()).enumerate().for_each(advance);
+            }
         }
         if let (Some(frame), Some(fs)) = (&model.frame, state.frame.as_mut()) {
             let loads = fs.loads(frame, |i| forces.total(i));
@@ -505,10 +541,10 @@ pub fn run(model: &Model, state: &mut State, opts: &RunOptions) -> Result<RunOut
         }
 
         let t2 = std::time::Instant::now();
-        let sweep = node_sweep(model, state, &forces, &dx, &mut contact_prev, window_open.then_some((&solid_prev[..], &mut slow_x[..])));
+        let sweep = node_sweep(state, &forces, &dx, &mut contact_prev, window_open.then_some((&solid_prev[..], &mut slow_x[..])));
         acc.work_contact += sweep.work_contact;
         acc.work_solid += sweep.work_solid;
-        update_energy(model, state, &totals, &acc, window_length, Some(sweep.kinetic));
+        update_energy(model, state, &totals, &acc, window_length);
         if !sweep.finite {
             watchdog::check_finite(model, state, |i| forces.total(i))?;
         }

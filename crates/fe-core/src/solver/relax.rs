@@ -49,6 +49,10 @@ pub struct RelaxReport {
 
 /// Relax `state` to equilibrium in place.
 pub fn relax(model: &Model, state: &mut State, opts: &RelaxOptions) -> Result<RelaxReport, SimulationError> {
+    super::on_pool_thread(|| relax_here(model, state, opts))
+}
+
+fn relax_here(model: &Model, state: &mut State, opts: &RelaxOptions) -> Result<RelaxReport, SimulationError> {
     let n = model.node_count();
     let mut buffers = Buffers::new(model);
     let mut forces = Forces::new(n);
