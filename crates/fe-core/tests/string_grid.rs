@@ -34,6 +34,7 @@ fn subcycled_ball_matches_the_ball_run_at_every_step() {
     let every = RunOptions { end_time: 0.012, ball_subcycling: false, ..Default::default() };
     let (_, plain) = impact_with(0, &every);
     let (_, sub) = impact_with(0, &RunOptions { ball_subcycling: true, ..every });
+    assert!(!RunOptions::default().ball_subcycling, "off by default (see RunOptions::ball_subcycling)");
     assert_eq!(plain.ball_steps, plain.steps + 1);
     assert!((sub.ball_steps as f64) < 0.8 * sub.steps as f64, "ball steps {} of {}", sub.ball_steps, sub.steps);
     let (vp, vs) = (*plain.history.com_v.last().unwrap(), *sub.history.com_v.last().unwrap());

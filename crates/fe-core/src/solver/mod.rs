@@ -50,7 +50,10 @@ pub struct RunOptions {
     /// the ball–string stiffness is tied to [-] (see `step`).
     pub contact_step_ratio: f64,
     /// Run the ball's passes once per window of several string steps where the
-    /// ball allows it (see `window`); false: at every step.
+    /// ball allows it (see `window`); false (the default): at every step. Off by
+    /// default because it is not accurate everywhere yet: within 1 % on most free-racket
+    /// points, but 9.73 m/s against 8.54 (8.29 at a shorter step) beside the throat
+    /// of the flexible design variant (35 m/s, 20 deg, 300 rad/s backspin).
     pub ball_subcycling: bool,
 }
 
@@ -66,7 +69,7 @@ impl Default for RunOptions {
             dt_collapse_ratio: 1e-3,
             dt_growth: 0.01,
             contact_step_ratio: 0.5,
-            ball_subcycling: true,
+            ball_subcycling: false,
         }
     }
 }
@@ -270,12 +273,11 @@ pub fn run(model: &Model, state: &mut State, opts: &RunOptions) -> Result<RunOut
     on_pool_thread(|| run_here(model, state, opts))
 }
 
-/// Run `op` on a thread of rayon's pool. Called from any other thread, every
-/// parallel pass of every step would hand its work to the pool's threads and
-/// sleep until they finish, and the serial parts of the step would then share
-/// the cores with those threads still spinning for work: on 2 cores the
-/// integration and bookkeeping took 2-3 times as long. On a pool thread the loop
-/// takes part in its own passes.
+/// Run `op` on a thread of rayon's pool (the Python binding already runs inside
+/// its own pool). Called from any other thread, every parallel pass of every step
+/// hands its work to the pool's threads and sleeps until they finish, while the
+/// serial parts of the step share the cores with those threads still spinning for
+/// work; on a pool thread the loop takes part in its own passes.
 pub fn on_pool_thread<R: Send>(op: impl FnOnce() -> R + Send) -> R {
     if rayon::current_thread_index().is_some() {
         op()

@@ -28,6 +28,13 @@
 //! When the fast step has to shrink inside a window the window ends early, and
 //! the kick it opened with, planned for its full length, is corrected by
 //! fₖ₋₁(T_actual − T_planned)/2 at the next one.
+//!
+//! Off by default (`RunOptions::ball_subcycling`): on the free racket it saves a
+//! quarter of the ball's passes (3000 of 3931 steps, 28 m/s 23 deg), since the felt
+//! crushed under the strings allows only 1–2.4 µs through most of the contact, and
+//! it agrees within 1 % at most points, but beside the throat of the flexible
+//! design variant it gave 9.73 m/s against 8.54 at every step (8.29 at a shorter
+//! step). Why there is not known yet.
 
 /// Windows in a row the ball must allow m + 1 steps before the count rises.
 pub const RISE_WINDOWS: usize = 8;
