@@ -312,6 +312,25 @@ fn closest_faces(
     }
 }
 
+/// The gap [m] (negative: penetration) between the surface of the string at point
+/// `s` of cable element `e` and ball face `f` (unit normal `n`, closest-point
+/// weights `w`), when pass 2 pushes that point off the face; None when it does not.
+#[allow(clippy::too_many_arguments)]
+fn pushed_gap(cables: &Cables, bs: &BallStringContact, x: &[Vec3], e: usize, s: f64, f: usize, n: Vec3, w: [f64; 4]) -> Option<f64> {
+    let [a, b] = cables.cable_nodes[e].map(|i| i as usize);
+    let p = x[a] * (1.0 - s) + x[b] * s;
+    let face = bs.ball_faces[f].map(|i| i as usize);
+    let cp: Vec3 = (0..4).map(|k| x[face[k]] * w[k]).sum();
+    let r = cables.radius(e);
+    let d = p - cp;
+    let depth = d.dot(&n);
+    let gap = depth - r;
+    // a point whose closest point is on the face's rim, off to the side, is not
+    // under this face even when it lies behind the face's plane
+    let lateral = (d - n * depth).norm();
+    (!(gap >= 0.0 || gap < -bs.depth_limit || lateral > r)).then_some(gap)
+}
+
 /// Ball–string contact forces [N] into `force` at positions `x` [m], with the
 /// displacement of the last step `dx` [m] for friction.
 pub fn ball_string_forces(
@@ -438,20 +457,11 @@ pub fn ball_string_forces(
     }
     st.face_shapes = shapes;
     for &(k_id, _, e, s, f, n, w) in &points {
-        let [a, b] = cables.cable_nodes[e].map(|i| i as usize);
-        let p = x[a] * (1.0 - s) + x[b] * s;
-        let face = bs.ball_faces[f].map(|i| i as usize);
-        let cp: Vec3 = (0..4).map(|k| x[face[k]] * w[k]).sum();
-        let r = cables.radius(e);
-        let d = p - cp;
-        let depth = d.dot(&n);
-        let gap = depth - r;
-        // a point whose closest point is on the face's rim, off to the side, is not
-        // under this face even when it lies behind the face's plane
-        let lateral = (d - n * depth).norm();
-        if gap >= 0.0 || gap < -bs.depth_limit || lateral > r {
+        let Some(gap) = pushed_gap(cables, bs, x, e, s, f, n, w) else {
             continue;
-        }
+        };
+        let [a, b] = cables.cable_nodes[e].map(|i| i as usize);
+        let face = bs.ball_faces[f].map(|i| i as usize);
         let string = cables.cable_string[e] as usize;
         let k = bs.penalty_scale * bs.ball_node_mass.min(bs.string_mass[string]) / dt2 / per as f64;
         let fn_mag = -k * gap;
@@ -533,18 +543,10 @@ mod tests {
         }
     }
 
-    /// Whether pass 2 pushes point `j` of element `e` off `face` (its test, verbatim).
+    /// Whether pass 2 pushes point `s` of element `e` off face `f` (its own test).
+    #[allow(clippy::too_many_arguments)]
     fn pushes(cables: &Cables, bs: &BallStringContact, x: &[Vec3], e: usize, s: f64, f: usize, n: Vec3, w: [f64; 4]) -> bool {
-        let [a, b] = cables.cable_nodes[e].map(|i| i as usize);
-        let p = x[a] * (1.0 - s) + x[b] * s;
-        let face = bs.ball_faces[f].map(|i| i as usize);
-        let cp: Vec3 = (0..4).map(|k| x[face[k]] * w[k]).sum();
-        let r = cables.radius(e);
-        let d = p - cp;
-        let depth = d.dot(&n);
-        let gap = depth - r;
-        let lateral = (d - n * depth).norm();
-        !(gap >= 0.0 || gap < -bs.depth_limit || lateral > r)
+        pushed_gap(cables, bs, x, e, s, f, n, w).is_some()
     }
 
     #[test]

@@ -158,8 +158,6 @@ fn friction_dissipated(state: &State) -> f64 {
         + state.ball_string.as_ref().map_or(0.0, |s| s.dissipated)
 }
 
-/// `viscous_dt`: the time [s] over which the solid pass's viscous power was
-/// taken (the window just closed; 0 while the pass is held).
 /// Kinetic energy of the free nodes [J]: held and frame-driven nodes carry none
 /// of their own, the frame's mass (its rigid body and modes) stands for theirs.
 fn node_kinetic(model: &Model, state: &State) -> f64 {
@@ -167,7 +165,9 @@ fn node_kinetic(model: &Model, state: &State) -> f64 {
 }
 
 /// Every account but the nodes' kinetic energy, which is summed only where the
-/// energy is read (`node_kinetic`: at the samples and at the end).
+/// energy is read (`node_kinetic`: at the samples and at the end). `viscous_dt`:
+/// the time [s] over which the solid pass's viscous power was taken (the window
+/// just closed; 0 while the pass is held).
 fn update_energy(model: &Model, state: &mut State, t: &PassTotals, acc: &Accounts, viscous_dt: f64) {
     let dissipated = friction_dissipated(state);
     let external = load_work(model, &state.node_x, &acc.x_start);
@@ -212,53 +212,35 @@ struct NodeSweep {
     work_contact: f64,
     /// Trapezoid work of the solid forces over the window just closed [J] (0 inside one).
     work_solid: f64,
-    /// Every position and velocity is finite (a force that is not makes the
-    /// velocity so at the next step).
+    /// Every position, velocity and force is finite.
     finite: bool,
 }
 
 /// One pass over the nodes for the works and the finite check (they read the
 /// same arrays), in fixed chunks summed in order, in parallel where there are
-/// enough of them. `contact_prev`:
-/// the contact forces of the step before, replaced by this step's; `window`: when
-/// the ball's passes just ran, their forces before and the positions where they
-/// ran before (replaced by the current ones).
-fn node_sweep(state: &State, forces: &Forces, dx: &[Vec3], contact_prev: &mut [Vec3], window: Option<(&[Vec3], &mut [Vec3])>) -> NodeSweep {
+/// enough of them. `contact_prev`: the contact forces of the step before,
+/// replaced by this step's; `window`: when the ball's passes just ran, their
+/// forces before and the positions where they ran before.
+fn node_sweep(state: &State, forces: &Forces, dx: &[Vec3], contact_prev: &mut [Vec3], window: Option<(&[Vec3], &[Vec3])>) -> NodeSweep {
     let finite = |v: &Vec3| v.x.is_finite() && v.y.is_finite() && v.z.is_finite();
-    let chunk_sums = |start: usize, contact_prev: &mut [Vec3], slow_x: Option<&mut [Vec3]>, solid_prev: Option<&[Vec3]>| {
+    let chunk_sums = |(c, chunk): (usize, &mut [Vec3])| {
         let mut sums = NodeSweep { work_contact: -0.0, work_solid: -0.0, finite: true };
-        let mut slow_x = slow_x;
-        for (k, prev) in contact_prev.iter_mut().enumerate() {
-            let i = start + k;
-            let c = forces.contact_total(i);
-            sums.work_contact += 0.5 * (*prev + c).dot(&dx[i]);
-            *prev = c;
-            if let (Some(xs), Some(fs)) = (slow_x.as_deref_mut(), solid_prev) {
-                sums.work_solid += 0.5 * (fs[k] + forces.solid[i]).dot(&(state.node_x[i] - xs[k]));
-                xs[k] = state.node_x[i];
+        for (k, prev) in chunk.iter_mut().enumerate() {
+            let i = c * NODE_CHUNK + k;
+            let contact = forces.contact_total(i);
+            sums.work_contact += 0.5 * (*prev + contact).dot(&dx[i]);
+            *prev = contact;
+            if let Some((solid_prev, slow_x)) = window {
+                sums.work_solid += 0.5 * (solid_prev[i] + forces.solid[i]).dot(&(state.node_x[i] - slow_x[i]));
             }
-            sums.finite &= finite(&state.node_x[i]) && finite(&state.node_v[i]);
+            sums.finite &= finite(&state.node_x[i]) && finite(&state.node_v[i]) && finite(&forces.total(i));
         }
         sums
     };
-    let parallel = contact_prev.len() >= NODE_PARALLEL;
-    let parts: Vec<NodeSweep> = match window {
-        Some((solid_prev, slow_x)) if parallel => contact_prev
-            .par_chunks_mut(NODE_CHUNK)
-            .zip(slow_x.par_chunks_mut(NODE_CHUNK))
-            .zip(solid_prev.par_chunks(NODE_CHUNK))
-            .enumerate()
-            .map(|(c, ((cp, xs), fs))| chunk_sums(c * NODE_CHUNK, cp, Some(xs), Some(fs)))
-            .collect(),
-        Some((solid_prev, slow_x)) => contact_prev
-            .chunks_mut(NODE_CHUNK)
-            .zip(slow_x.chunks_mut(NODE_CHUNK))
-            .zip(solid_prev.chunks(NODE_CHUNK))
-            .enumerate()
-            .map(|(c, ((cp, xs), fs))| chunk_sums(c * NODE_CHUNK, cp, Some(xs), Some(fs)))
-            .collect(),
-        None if parallel => contact_prev.par_chunks_mut(NODE_CHUNK).enumerate().map(|(c, cp)| chunk_sums(c * NODE_CHUNK, cp, None, None)).collect(),
-        None => contact_prev.chunks_mut(NODE_CHUNK).enumerate().map(|(c, cp)| chunk_sums(c * NODE_CHUNK, cp, None, None)).collect(),
+    let parts: Vec<NodeSweep> = if contact_prev.len() >= NODE_PARALLEL {
+        contact_prev.par_chunks_mut(NODE_CHUNK).enumerate().map(chunk_sums).collect()
+    } else {
+        contact_prev.chunks_mut(NODE_CHUNK).enumerate().map(chunk_sums).collect()
     };
     parts.into_iter().fold(NodeSweep { work_contact: -0.0, work_solid: -0.0, finite: true }, |a, b| NodeSweep {
         work_contact: a.work_contact + b.work_contact,
@@ -543,7 +525,10 @@ fn run_here(model: &Model, state: &mut State, opts: &RunOptions) -> Result<RunOu
         }
 
         let t2 = std::time::Instant::now();
-        let sweep = node_sweep(state, &forces, &dx, &mut contact_prev, window_open.then_some((&solid_prev[..], &mut slow_x[..])));
+        let sweep = node_sweep(state, &forces, &dx, &mut contact_prev, window_open.then_some((&solid_prev[..], &slow_x[..])));
+        if window_open {
+            slow_x.copy_from_slice(&state.node_x);
+        }
         acc.work_contact += sweep.work_contact;
         acc.work_solid += sweep.work_solid;
         update_energy(model, state, &totals, &acc, window_length);
