@@ -16,6 +16,7 @@ use crate::contact::history::{carried_spring, key, ContactTotals, Remembered, Ta
 use crate::element::cable::{Cables, StringFamily};
 use crate::error::ModelError;
 use crate::Vec3;
+use rayon::prelude::*;
 
 /// String–string contact as given by the builder.
 #[derive(Debug, Clone, Copy)]
@@ -50,7 +51,9 @@ impl StringContact {
         if !(input.penalty_scale > 0.0 && input.penalty_scale <= 0.25) {
             return Err(ModelError(format!("string_string penalty_scale = {}: allowed (0, 0.25] (dimensionless)", input.penalty_scale)));
         }
-        let of = |fam| (0..cables.element_count() as u32).filter(|&e| cables.strings[cables.cable_string[e as usize] as usize].family == fam).collect::<Vec<_>>();
+        let of = |fam| {
+            (0..cables.element_count() as u32).filter(|&e| cables.strings[cables.cable_string[e as usize] as usize].family == fam).collect::<Vec<_>>()
+        };
         let string_mass = cables.string_node_mass(node_mass);
         let diameter = cables.strings.iter().map(|s| s.diameter).fold(0.0, f64::max);
         Ok(Self {
@@ -146,6 +149,69 @@ struct Crossing {
     t: f64,
 }
 
+/// Fewest crossings evaluated in parallel: a string-bed has a few hundred, a
+/// test fixture a handful.
+const PARALLEL_CROSSINGS: usize = 64;
+
+/// A closed crossing: its nodes (main i0, i1, cross j0, j1), the force on the
+/// main [N] at (s, t) along the two elements, and what it adds to the totals.
+struct Closed {
+    nodes: [usize; 4],
+    s: f64,
+    t: f64,
+    force: Vec3,
+    remembered: Remembered,
+    dissipated: f64,
+    penalty_energy: f64,
+    stick_energy: f64,
+}
+
+/// The contact at crossing `c`, or None when the two strings are apart.
+fn closed(cables: &Cables, sc: &StringContact, x: &[Vec3], dx: &[Vec3], history: &TangentialHistory, c: Crossing) -> Option<Closed> {
+    let [i0, i1] = cables.cable_nodes[c.main].map(|i| i as usize);
+    let [j0, j1] = cables.cable_nodes[c.cross].map(|i| i as usize);
+    let p = x[i0] * (1.0 - c.s) + x[i1] * c.s;
+    let q = x[j0] * (1.0 - c.t) + x[j1] * c.t;
+    let reach = cables.radius(c.main) + cables.radius(c.cross);
+    let d = p - q;
+    let old = history.get(c.key);
+    // the normal of two round strings crossing is perpendicular to both their
+    // (smoothed) tangents; it keeps the side it had last step
+    let mut n = cables.tangent(x, c.main, c.s).cross(&cables.tangent(x, c.cross, c.t));
+    let len = n.norm();
+    n = if len > 1e-9 {
+        n / len
+    } else if d.norm() > 0.0 {
+        d / d.norm()
+    } else {
+        old.map_or(Vec3::z(), |r| r.normal)
+    };
+    let reference = old.map_or(d, |r| r.normal);
+    if n.dot(&reference) < 0.0 {
+        n = -n;
+    }
+    let gap = d.dot(&n) - reach;
+    if gap >= 0.0 {
+        return None;
+    }
+    let k = sc.stiffness(cables.cable_string[c.main] as usize, cables.cable_string[c.cross] as usize);
+    let fn_mag = -k * gap;
+    let rel = dx[i0] * (1.0 - c.s) + dx[i1] * c.s - dx[j0] * (1.0 - c.t) - dx[j1] * c.t;
+    let slip = rel - n * rel.dot(&n);
+    let mut spring = carried_spring(old, n);
+    let (ft, dissipated) = coulomb(&mut spring, slip, fn_mag, k, sc.friction);
+    Some(Closed {
+        nodes: [i0, i1, j0, j1],
+        s: c.s,
+        t: c.t,
+        force: n * fn_mag + ft,
+        remembered: Remembered { key: c.key, spring, normal: n },
+        dissipated,
+        penalty_energy: 0.5 * k * gap * gap,
+        stick_energy: 0.5 * k * spring.norm_squared(),
+    })
+}
+
 /// String–string contact forces [N] into `force` at positions `x` [m], with the
 /// displacement of the last step `dx` [m] for friction.
 pub fn string_string_forces(
@@ -171,61 +237,38 @@ pub fn string_string_forces(
         let d = (a0 + (a1 - a0) * s - b0 - (b1 - b0) * t).norm();
         Crossing { key: key(cables.cable_string[m], cables.cable_string[c]), distance: d, main: m, cross: c, s, t }
     };
-    let crossings: Vec<Crossing> = st
-        .group_start
-        .windows(2)
-        .map(|g| {
-            let members = &st.group_candidates[g[0] as usize..g[1] as usize];
-            let mut best = candidate(members[0]);
-            for &c in &members[1..] {
-                let next = candidate(c);
-                // members come by (main, cross), so a tie in distance keeps the first
-                if next.distance.total_cmp(&best.distance).is_lt() {
-                    best = next;
-                }
+    let (groups, members, history) = (&st.group_start, &st.group_candidates, &st.history);
+    let closest = |g: &[u32]| {
+        let members = &members[g[0] as usize..g[1] as usize];
+        let mut best = candidate(members[0]);
+        for &c in &members[1..] {
+            let next = candidate(c);
+            // members come by (main, cross), so a tie in distance keeps the first
+            if next.distance.total_cmp(&best.distance).is_lt() {
+                best = next;
             }
-            best
-        })
-        .collect();
+        }
+        best
+    };
+    // Each crossing's force depends only on the positions and on its own history,
+    // so the crossings are evaluated in parallel; the forces are added and the
+    // histories and totals kept in crossing order afterwards, the same operations
+    // in the same order whatever the thread count.
+    let evaluate = |g: &[u32]| closed(cables, sc, x, dx, history, closest(g));
+    let closed: Vec<Option<Closed>> =
+        if groups.len() > PARALLEL_CROSSINGS { groups.par_windows(2).map(evaluate).collect() } else { groups.windows(2).map(evaluate).collect() };
 
     let mut t = ContactTotals::default();
-    for c in &crossings {
-        let [i0, i1] = cables.cable_nodes[c.main].map(|i| i as usize);
-        let [j0, j1] = cables.cable_nodes[c.cross].map(|i| i as usize);
-        let p = x[i0] * (1.0 - c.s) + x[i1] * c.s;
-        let q = x[j0] * (1.0 - c.t) + x[j1] * c.t;
-        let reach = cables.radius(c.main) + cables.radius(c.cross);
-        let d = p - q;
-        let old = st.history.get(c.key);
-        // the normal of two round strings crossing is perpendicular to both their
-        // (smoothed) tangents; it keeps the side it had last step
-        let mut n = cables.tangent(x, c.main, c.s).cross(&cables.tangent(x, c.cross, c.t));
-        let len = n.norm();
-        n = if len > 1e-9 { n / len } else if d.norm() > 0.0 { d / d.norm() } else { old.map_or(Vec3::z(), |r| r.normal) };
-        let reference = old.map_or(d, |r| r.normal);
-        if n.dot(&reference) < 0.0 {
-            n = -n;
-        }
-        let gap = d.dot(&n) - reach;
-        if gap >= 0.0 {
-            continue;
-        }
-        let k = sc.stiffness(cables.cable_string[c.main] as usize, cables.cable_string[c.cross] as usize);
-        let fn_mag = -k * gap;
-        let rel = dx[i0] * (1.0 - c.s) + dx[i1] * c.s - dx[j0] * (1.0 - c.t) - dx[j1] * c.t;
-        let slip = rel - n * rel.dot(&n);
-        let mut spring = carried_spring(old, n);
-        let (ft, dissipated) = coulomb(&mut spring, slip, fn_mag, k, sc.friction);
-        let f = n * fn_mag + ft;
-        force[i0] += f * (1.0 - c.s);
-        force[i1] += f * c.s;
-        force[j0] -= f * (1.0 - c.t);
-        force[j1] -= f * c.t;
-        st.history.put(Remembered { key: c.key, spring, normal: n });
-        st.dissipated += dissipated;
-        t.dissipated += dissipated;
-        t.penalty_energy += 0.5 * k * gap * gap;
-        t.stick_energy += 0.5 * k * spring.norm_squared();
+    for c in closed.into_iter().flatten() {
+        force[c.nodes[0]] += c.force * (1.0 - c.s);
+        force[c.nodes[1]] += c.force * c.s;
+        force[c.nodes[2]] -= c.force * (1.0 - c.t);
+        force[c.nodes[3]] -= c.force * c.t;
+        st.history.put(c.remembered);
+        st.dissipated += c.dissipated;
+        t.dissipated += c.dissipated;
+        t.penalty_energy += c.penalty_energy;
+        t.stick_energy += c.stick_energy;
         t.active += 1;
     }
     st.history.commit();

@@ -129,7 +129,9 @@ impl Cables {
                 return Err(ModelError(format!("cable_string[{e}] = {s}, but there are {} strings", c.strings.len())));
             }
             if s < previous {
-                return Err(ModelError(format!("cable_string[{e}] = {s} after {previous}: a string's elements must be consecutive, strings ascending")));
+                return Err(ModelError(format!(
+                    "cable_string[{e}] = {s} after {previous}: a string's elements must be consecutive, strings ascending"
+                )));
             }
             previous = s;
             string_start[s as usize + 1] = e + 1;
@@ -235,9 +237,13 @@ impl CableBuffers {
     }
 }
 
+/// Fewest elements (and nodes) per parallel task: a string-bed's thousand
+/// elements split finer cost more in hand-offs between threads than they save.
+const CABLE_CHUNK: usize = 512;
+
 /// Every element (in parallel), gathered into `node_force` [N] per node in a fixed order.
 pub fn cable_forces(cables: &Cables, x: &[Vec3], buffers: &mut CableBuffers, node_force: &mut [Vec3]) {
-    buffers.cable_force.par_iter_mut().zip(buffers.cable_out.par_iter_mut()).enumerate().for_each(|(e, (force, out))| {
+    buffers.cable_force.par_iter_mut().zip(buffers.cable_out.par_iter_mut()).enumerate().with_min_len(CABLE_CHUNK).for_each(|(e, (force, out))| {
         let [i, j] = cables.cable_nodes[e];
         let s = &cables.strings[cables.cable_string[e] as usize];
         let rest = cables.cable_rest_length[e];
@@ -247,7 +253,7 @@ pub fn cable_forces(cables: &Cables, x: &[Vec3], buffers: &mut CableBuffers, nod
         *out = CableOutput { tension, strain_energy: energy, dt: rest / s.wave_speed() };
     });
     let cable_force = &buffers.cable_force;
-    node_force.par_iter_mut().enumerate().for_each(|(n, f)| {
+    node_force.par_iter_mut().enumerate().with_min_len(CABLE_CHUNK).for_each(|(n, f)| {
         let mut sum = Vec3::zeros();
         for &entry in &cables.node_cable[cables.node_cable_start[n]..cables.node_cable_start[n + 1]] {
             sum += cable_force[(entry / 2) as usize][(entry % 2) as usize];

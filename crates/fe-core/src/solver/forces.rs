@@ -33,18 +33,46 @@ pub struct Forces {
     pub string_contact: Vec<Vec3>,
     /// Ball–string contact (normal and friction).
     pub ball_string: Vec<Vec3>,
+    /// Sums that the node loops read, formed once per evaluation by `sum_passes`:
+    /// every contact pass, and every pass but the ball's own.
+    contact_sum: Vec<Vec3>,
+    fast_sum: Vec<Vec3>,
 }
 
 impl Forces {
     pub fn new(n: usize) -> Self {
         let z = || vec![Vec3::zeros(); n];
-        Self { solid: z(), cable: z(), gas: z(), load: z(), contact: z(), friction: z(), string_contact: z(), ball_string: z() }
+        Self {
+            solid: z(),
+            cable: z(),
+            gas: z(),
+            load: z(),
+            contact: z(),
+            friction: z(),
+            string_contact: z(),
+            ball_string: z(),
+            contact_sum: z(),
+            fast_sum: z(),
+        }
+    }
+
+    /// Form the sums of the passes once, after the passes have run: the node loops
+    /// read each sum several times per step, and eight arrays re-added at every
+    /// read cost more than the integration itself. Same operations in the same
+    /// order as adding them at each read, so the same bits.
+    pub fn sum_passes(&mut self) {
+        let contact = self.contact.iter().zip(&self.friction).zip(&self.string_contact).zip(&self.ball_string);
+        let fast = self.contact_sum.iter_mut().zip(&mut self.fast_sum).zip(&self.cable).zip(&self.load);
+        for ((((c, f), cable), load), (((p, fr), s), b)) in fast.zip(contact) {
+            *c = *p + *fr + *s + *b;
+            *f = *cable + *load + *c;
+        }
     }
 
     /// Sum of the contact passes (normal and friction) at node `i` [N].
     #[inline]
     pub fn contact_total(&self, i: usize) -> Vec3 {
-        self.contact[i] + self.friction[i] + self.string_contact[i] + self.ball_string[i]
+        self.contact_sum[i]
     }
 
     /// Sum of the ball's own passes (solid and gas) at node `i` [N].
@@ -56,7 +84,7 @@ impl Forces {
     /// Sum of every pass but the ball's own at node `i` [N].
     #[inline]
     pub fn fast_total(&self, i: usize) -> Vec3 {
-        self.cable[i] + self.load[i] + self.contact_total(i)
+        self.fast_sum[i]
     }
 
     /// Sum of every pass at node `i` [N].
@@ -206,33 +234,37 @@ pub fn evaluate_holding(
     if let Some(h) = held {
         (t.gas_volume, t.gas_pressure) = (h.gas_volume, h.gas_pressure);
     } else {
-        zero(&mut forces.gas);
         if let Some(gas) = &model.gas {
+            zero(&mut forces.gas);
             let (v, p) = gas.forces(&state.node_x, &mut forces.gas);
             t.gas_volume = v;
             t.gas_pressure = p;
         }
     }
-    zero(&mut forces.load);
+    if !model.node_load.is_empty() {
+        zero(&mut forces.load);
+    }
     for &(i, f) in &model.node_load {
         forces.load[i as usize] += f;
     }
     t.clock[2] = clock.elapsed().as_secs_f64();
 
     let clock = Instant::now();
-    zero(&mut forces.contact);
-    zero(&mut forces.friction);
+    // a pass the model lacks leaves its array as `Forces::new` made it, all zero
     if let (Some(plane), Some(ps)) = (&model.plane, state.plane.as_mut()) {
+        zero(&mut forces.contact);
+        zero(&mut forces.friction);
         t.plane = plane_forces(plane, ps, &state.node_x, dx, &mut forces.contact, &mut forces.friction);
     }
-    zero(&mut forces.string_contact);
     if let (Some(cables), Some(sc), Some(st)) = (&model.cables, &model.string_contact, state.string_contact.as_mut()) {
+        zero(&mut forces.string_contact);
         t.string_contact = string_string_forces(cables, sc, st, &state.node_x, dx, &mut forces.string_contact);
     }
-    zero(&mut forces.ball_string);
     if let (Some(cables), Some(bs), Some(st)) = (&model.cables, &model.ball_string, state.ball_string.as_mut()) {
+        zero(&mut forces.ball_string);
         t.ball_string = ball_string_forces(cables, bs, &model.node_mass, st, &state.node_x, dx, &mut forces.ball_string);
     }
+    forces.sum_passes();
     t.clock[3] = clock.elapsed().as_secs_f64();
     Ok(t)
 }
