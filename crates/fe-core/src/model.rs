@@ -19,8 +19,9 @@ pub struct Part {
     /// Mass density [kg/m³].
     pub density: f64,
     pub material: Material,
-    /// Fraction [-] of the assumed-strain hourglass stiffness (1 = exact bending of a
-    /// rectangular brick).
+    /// Multiple [-] of the assumed-strain hourglass stiffness (1 = exact bending of a
+    /// rectangular brick), 0..3. Coarse curved cells bend too easily at 1; the ball
+    /// uses 1.6, the value whose rebounds depend least on the mesh (docs/ball.md).
     pub hourglass_coef: f64,
     /// Linear bulk-viscosity coefficient [-] (LS-DYNA Q2, 0.06 by default).
     pub bulk_linear: f64,
@@ -117,8 +118,8 @@ fn check_positive(field: &str, v: f64, unit: &str) -> Result<(), ModelError> {
 fn validate_part(p: &Part) -> Result<(), ModelError> {
     let n = &p.name;
     check_positive(&format!("part '{n}' density"), p.density, "kg/m^3")?;
-    if !(p.hourglass_coef >= 0.0 && p.hourglass_coef <= 1.0) {
-        return err(format!("part '{n}' hourglass_coef = {}: allowed 0..1 (dimensionless)", p.hourglass_coef));
+    if !(p.hourglass_coef >= 0.0 && p.hourglass_coef <= 3.0) {
+        return err(format!("part '{n}' hourglass_coef = {}: allowed 0..3 (dimensionless)", p.hourglass_coef));
     }
     for (field, v) in [("bulk_linear", p.bulk_linear), ("bulk_quadratic", p.bulk_quadratic)] {
         if !(v >= 0.0 && v <= 5.0) {

@@ -17,7 +17,7 @@ from tennis.build.temperature import gas_pressure_absolute, modulus_factors
 from tennis.mesh.ball import BallMesh, ball_mesh
 from tennis.spec.ball import BallSpec
 
-HOURGLASS_COEF = 1.0  # fraction of the assumed-strain (exact bending) hourglass stiffness
+HOURGLASS_COEF = 1.6  # multiple of the assumed-strain (exact bending) hourglass stiffness: see docs/ball.md, Convergence
 PENALTY_SCALE = 0.1
 
 

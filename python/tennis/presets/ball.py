@@ -32,13 +32,13 @@ PRINCE_TOUR: dict = {
     "reference_temperature": 295.15,
     "temperature_factors": [(283.15, 1.10, 1.75), (295.15, 1.0, 1.0), (313.15, 0.90, 0.80)],
     # calibrated (tennis calibrate ball)
-    "prony_scale": 0.97272,           # factor on prony_g
-    "felt_modulus": 0.22188e6,       # Pa, initial compressive modulus
+    "prony_scale": 0.87445,           # factor on prony_g
+    "felt_modulus": 0.21475e6,       # Pa, initial compressive modulus
     "felt_densification": 0.9,    # nominal strain (fixed in the fit)
     "felt_hysteresis": 0.05,      # unloading stress ratio at full unload (fixed in the fit)
     "felt_shape": 6.0,            # unloading curve exponent (fixed in the fit)
     "felt_viscosity": 0.0,          # Pa s, the felt's linear (Darcy) material viscosity (fixed in the fit)
-    "felt_viscosity_quadratic": 0.15898,  # Pa s^2, the felt's quadratic (Forchheimer) material viscosity
+    "felt_viscosity_quadratic": 0.23026,  # Pa s^2, the felt's quadratic (Forchheimer) material viscosity
 }
 
 #: Residual of the committed calibration (rebound speed on a rigid plate, default mesh).
@@ -46,8 +46,8 @@ CALIBRATION: dict = {
     "target": "[calibration.ball_rigid_rebound] (reference model, 5-30 m/s)",
     "mesh": "default",
     "plate_friction": 0.62,
-    "rmse_m_per_s": 0.066,
-    "evaluations": 29,
+    "rmse_m_per_s": 0.049,
+    "evaluations": 7,
     "note": "scipy least_squares (trust region, bounded, scaled) on the COR; the objective is noisy at the "
             "0.01 m/s level (contact discretisation), so the best evaluated point is kept",
 }
