@@ -70,6 +70,9 @@ pub struct Cables {
     /// (element · 2 + end) of every cable touching it, ascending.
     pub node_cable_start: Vec<usize>,
     pub node_cable: Vec<u32>,
+    /// Stable step [s] of each element on its own: L₀/c, or √2·L₀/c when one of its
+    /// nodes is held (fixed, or driven by the frame). Set by `hold`.
+    pub cable_step: Vec<f64>,
 }
 
 /// What the pass reports of one element.
@@ -168,7 +171,30 @@ impl Cables {
             string_start,
             node_cable_start: count,
             node_cable,
-        })
+            cable_step: Vec::new(),
+        }
+        .held(&[]))
+    }
+
+    /// The element steps with the nodes `node_held` (indexed by node; missing = free)
+    /// held. An element's lumped mass is half of ρAL₀ at each end, so alone it rings at
+    /// ω = 2c/L₀ with both ends free and at √2·c/L₀ with one end held, and no mode of
+    /// the assembled strings rings faster than the fastest element (Irons and
+    /// Treharne's bound, which holds with the held nodes taken out): a string's end
+    /// piece at a frame hole need not set the step as if both its ends were free.
+    pub fn held(mut self, node_held: &[bool]) -> Self {
+        let held = |i: u32| node_held.get(i as usize).copied().unwrap_or(false);
+        self.cable_step = (0..self.element_count())
+            .map(|e| {
+                let free = self.cable_rest_length[e] / self.strings[self.cable_string[e] as usize].wave_speed();
+                match self.cable_nodes[e].map(held) {
+                    [true, true] => f64::INFINITY,
+                    [true, false] | [false, true] => std::f64::consts::SQRT_2 * free,
+                    [false, false] => free,
+                }
+            })
+            .collect();
+        self
     }
 
     pub fn element_count(&self) -> usize {
@@ -250,7 +276,7 @@ pub fn cable_forces(cables: &Cables, x: &[Vec3], buffers: &mut CableBuffers, nod
         let (a, b) = (x[i as usize], x[j as usize]);
         let (tension, energy, f) = cable_kernel(a, b, rest, s.modulus * s.area());
         *force = f;
-        *out = CableOutput { tension, strain_energy: energy, dt: rest / s.wave_speed() };
+        *out = CableOutput { tension, strain_energy: energy, dt: cables.cable_step[e] };
     });
     let cable_force = &buffers.cable_force;
     node_force.par_iter_mut().enumerate().with_min_len(CABLE_CHUNK).for_each(|(n, f)| {
@@ -309,5 +335,43 @@ mod tests {
             let g = (cable_kernel(a, bp, rest, EA).1 - cable_kernel(a, bm, rest, EA).1) / (2.0 * h);
             assert!((f[1][k] + g).abs() < 1e-5 * f[1].norm(), "dir {k}: {} vs {}", f[1][k], -g);
         }
+    }
+
+    /// A string of two elements held at both ends: each element's step is √2·L₀/c,
+    /// and that is the exact stability limit of central differences on the free
+    /// middle node (bounded just below, growing just above). Free, an element keeps L₀/c.
+    #[test]
+    fn held_end_elements_are_stable_up_to_their_step() {
+        let string = StringInput { name: "s".into(), family: StringFamily::Main, diameter: 1.32e-3, density: 1100.0, modulus: 7.2e9 };
+        let (length, rest) = (0.008, 0.0079);
+        let input = || CableInput {
+            cable_nodes: vec![[0, 1], [1, 2]],
+            cable_string: vec![0, 0],
+            cable_rest_length: vec![rest; 2],
+            strings: vec![string.clone()],
+        };
+        let c = string.wave_speed();
+        let free = Cables::new(input(), 3).unwrap();
+        assert!(free.cable_step.iter().all(|&dt| (dt - rest / c).abs() < 1e-15));
+        let held = Cables::new(input(), 3).unwrap().held(&[true, false, true]);
+        let step = std::f64::consts::SQRT_2 * rest / c;
+        assert!(held.cable_step.iter().all(|&dt| (dt - step).abs() < 1e-15));
+        let mut mass = vec![0.0; 3];
+        held.add_mass(&mut mass);
+        let growth = |dt: f64| {
+            let mut buffers = CableBuffers::new(Some(&held));
+            let mut force = vec![Vec3::zeros(); 3];
+            let mut x = [Vec3::zeros(), Vec3::new(length + 1e-7, 0.0, 0.0), Vec3::new(2.0 * length, 0.0, 0.0)];
+            let (mut v, mut biggest) = (Vec3::zeros(), 0.0f64);
+            for _ in 0..4000 {
+                cable_forces(&held, &x, &mut buffers, &mut force);
+                v += force[1] / mass[1] * dt;
+                x[1] += v * dt;
+                biggest = biggest.max((x[1].x - length).abs());
+            }
+            biggest / 1e-7
+        };
+        assert!(growth(0.99 * step) < 20.0);
+        assert!(growth(1.01 * step) > 1e3);
     }
 }
