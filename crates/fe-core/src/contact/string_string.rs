@@ -1,19 +1,27 @@
 //! Contact where mains cross crosses: each (main, cross) pair of strings touches
-//! at one crossing, found as the closest pair of their segments, with a penalty
-//! normal force on the overlap of the two round sections and Coulomb friction
-//! with tangential history (so mains slide on crosses and snap back).
+//! at one crossing, found as the closest pair of their segments and then as the
+//! closest points of the two strings' smooth centre lines there
+//! (`Cables::curve_point`), with a penalty normal force on the overlap of the two
+//! round sections and Coulomb friction with tangential history (so mains slide on
+//! crosses and snap back).
 //!
 //! The penalty stiffness k = s·min(m_main, m_cross)/Δt_c², with m the mean nodal
 //! mass of each string and Δt_c the strings' own stable step, belongs to the
 //! strings and not to whatever else is in the model, so a bed settled alone
-//! stays in equilibrium when a ball is added. The normal is kept on the side it
-//! had last step, so a crossing pressed through never flips.
+//! stays in equilibrium when a ball is added. The normal is the line between the
+//! two closest centre-line points, the gap's gradient: the penalty force is
+//! conservative, and a crossing slid sideways feels no force along the bed, as two
+//! cylinders do. (The normal of the two chords' closest points is not the
+//! gradient where the closest points sit at a node, and the tangents' normal with
+//! the chords' gap is not one anywhere the strings bend: a free bed ringing
+//! without friction gained energy either way.) It keeps the side it had last
+//! step, so a crossing pressed through never flips.
 
 use crate::contact::broad_phase::{aabb_of, Candidates, Verlet};
 use crate::contact::closest::segment_segment;
 use crate::contact::friction::coulomb;
 use crate::contact::history::{carried_spring, key, ContactTotals, Remembered, TangentialHistory};
-use crate::element::cable::{Cables, StringFamily};
+use crate::element::cable::{Cables, CurvePoint, StringFamily};
 use crate::error::ModelError;
 use crate::Vec3;
 use rayon::prelude::*;
@@ -145,20 +153,23 @@ struct Crossing {
     distance: f64,
     main: usize,
     cross: usize,
-    s: f64,
-    t: f64,
+    main_point: CurvePoint,
+    cross_point: CurvePoint,
 }
+
+/// Centre distance, as a fraction of the contact reach, above which the normal is
+/// the line between the closest centre-line points.
+const CENTRE_NORMAL: f64 = 0.25;
 
 /// Fewest crossings evaluated in parallel: a string-bed has a few hundred, a
 /// test fixture a handful.
 const PARALLEL_CROSSINGS: usize = 64;
 
-/// A closed crossing: its nodes (main i0, i1, cross j0, j1), the force on the
-/// main [N] at (s, t) along the two elements, and what it adds to the totals.
+/// A closed crossing: the force on the main [N] at its centre-line point `main`
+/// (the cross takes the opposite at `cross`), and what it adds to the totals.
 struct Closed {
-    nodes: [usize; 4],
-    s: f64,
-    t: f64,
+    main: CurvePoint,
+    cross: CurvePoint,
     force: Vec3,
     remembered: Remembered,
     dissipated: f64,
@@ -166,25 +177,54 @@ struct Closed {
     stick_energy: f64,
 }
 
+/// Newton steps from the closest points of the two chords to those of the two
+/// smooth centre lines; a crossing is two nearly perpendicular, nearly straight
+/// curves, so the first steps already converge quadratically.
+const CURVE_NEWTON_STEPS: usize = 3;
+
+/// The closest points (s, t) of the smooth centre lines of elements `a` and `b`,
+/// each parameter in [0, 1], from the chords' closest points `(s, t)`.
+fn closest_on_curves(cables: &Cables, x: &[Vec3], a: usize, b: usize, (mut s, mut t): (f64, f64)) -> (CurvePoint, CurvePoint) {
+    let (mut pa, mut pb) = (cables.curve_point(a, s), cables.curve_point(b, t));
+    for _ in 0..CURVE_NEWTON_STEPS {
+        let r = pa.position(x) - pb.position(x);
+        let ((a1, a2), (b1, b2)) = (pa.derivatives(x), pb.derivatives(x));
+        // stationary |A(s) − B(t)|²: gradient (r·A′, −r·B′), Hessian below
+        let (g0, g1) = (r.dot(&a1), -r.dot(&b1));
+        let (h00, h11, h01) = (a1.dot(&a1) + r.dot(&a2), b1.dot(&b1) - r.dot(&b2), -a1.dot(&b1));
+        let det = h00 * h11 - h01 * h01;
+        if !(det > 0.0 && h00 > 0.0) {
+            break;
+        }
+        s = (s - (h11 * g0 - h01 * g1) / det).clamp(0.0, 1.0);
+        t = (t - (h00 * g1 - h01 * g0) / det).clamp(0.0, 1.0);
+        (pa, pb) = (cables.curve_point(a, s), cables.curve_point(b, t));
+    }
+    (pa, pb)
+}
+
 /// The contact at crossing `c`, or None when the two strings are apart.
 fn closed(cables: &Cables, sc: &StringContact, x: &[Vec3], dx: &[Vec3], history: &TangentialHistory, c: Crossing) -> Option<Closed> {
-    let [i0, i1] = cables.cable_nodes[c.main].map(|i| i as usize);
-    let [j0, j1] = cables.cable_nodes[c.cross].map(|i| i as usize);
-    let p = x[i0] * (1.0 - c.s) + x[i1] * c.s;
-    let q = x[j0] * (1.0 - c.t) + x[j1] * c.t;
+    let (main, cross) = (c.main_point, c.cross_point);
     let reach = cables.radius(c.main) + cables.radius(c.cross);
-    let d = p - q;
+    let d = main.position(x) - cross.position(x);
     let old = history.get(c.key);
-    // the normal of two round strings crossing is perpendicular to both their
-    // (smoothed) tangents; it keeps the side it had last step
-    let mut n = cables.tangent(x, c.main, c.s).cross(&cables.tangent(x, c.cross, c.t));
-    let len = n.norm();
-    n = if len > 1e-9 {
-        n / len
-    } else if d.norm() > 0.0 {
-        d / d.norm()
+    // The normal of two round strings in contact is the line between the closest
+    // points of their smooth centre lines: perpendicular to both centre lines there,
+    // as for two cylinders, and the gradient of the gap, so the penalty force is
+    // conservative. A crossing pressed through (centre lines all but meeting) takes
+    // the tangents' normal; either way the normal keeps the side it had last step.
+    let dist = d.norm();
+    let mut n = if dist > CENTRE_NORMAL * reach {
+        d / dist
     } else {
-        old.map_or(Vec3::z(), |r| r.normal)
+        let t = main.derivatives(x).0.cross(&cross.derivatives(x).0);
+        let len = t.norm();
+        if len > 1e-12 {
+            t / len
+        } else {
+            old.map_or(Vec3::z(), |r| r.normal)
+        }
     };
     let reference = old.map_or(d, |r| r.normal);
     if n.dot(&reference) < 0.0 {
@@ -196,14 +236,13 @@ fn closed(cables: &Cables, sc: &StringContact, x: &[Vec3], dx: &[Vec3], history:
     }
     let k = sc.stiffness(cables.cable_string[c.main] as usize, cables.cable_string[c.cross] as usize);
     let fn_mag = -k * gap;
-    let rel = dx[i0] * (1.0 - c.s) + dx[i1] * c.s - dx[j0] * (1.0 - c.t) - dx[j1] * c.t;
+    let rel = main.of(dx) - cross.of(dx);
     let slip = rel - n * rel.dot(&n);
     let mut spring = carried_spring(old, n);
     let (ft, dissipated) = coulomb(&mut spring, slip, fn_mag, k, sc.friction);
     Some(Closed {
-        nodes: [i0, i1, j0, j1],
-        s: c.s,
-        t: c.t,
+        main,
+        cross,
         force: n * fn_mag + ft,
         remembered: Remembered { key: c.key, spring, normal: n },
         dissipated,
@@ -233,9 +272,9 @@ pub fn string_string_forces(
         let (m, c) = (sc.main_elements[q as usize] as usize, sc.cross_elements[p as usize] as usize);
         let [a0, a1] = cables.cable_nodes[m].map(|i| x[i as usize]);
         let [b0, b1] = cables.cable_nodes[c].map(|i| x[i as usize]);
-        let (s, t) = segment_segment(a0, a1, b0, b1);
-        let d = (a0 + (a1 - a0) * s - b0 - (b1 - b0) * t).norm();
-        Crossing { key: key(cables.cable_string[m], cables.cable_string[c]), distance: d, main: m, cross: c, s, t }
+        let (main_point, cross_point) = closest_on_curves(cables, x, m, c, segment_segment(a0, a1, b0, b1));
+        let distance = (main_point.position(x) - cross_point.position(x)).norm();
+        Crossing { key: key(cables.cable_string[m], cables.cable_string[c]), distance, main: m, cross: c, main_point, cross_point }
     };
     let (groups, members, history) = (&st.group_start, &st.group_candidates, &st.history);
     let closest = |g: &[u32]| {
@@ -260,10 +299,10 @@ pub fn string_string_forces(
 
     let mut t = ContactTotals::default();
     for c in closed.into_iter().flatten() {
-        force[c.nodes[0]] += c.force * (1.0 - c.s);
-        force[c.nodes[1]] += c.force * c.s;
-        force[c.nodes[2]] -= c.force * (1.0 - c.t);
-        force[c.nodes[3]] -= c.force * c.t;
+        for k in 0..4 {
+            force[c.main.nodes[k] as usize] += c.force * c.main.w[k];
+            force[c.cross.nodes[k] as usize] -= c.force * c.cross.w[k];
+        }
         st.history.put(c.remembered);
         st.dissipated += c.dissipated;
         t.dissipated += c.dissipated;
@@ -273,4 +312,82 @@ pub fn string_string_forces(
     }
     st.history.commit();
     t
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::element::cable::{CableInput, StringInput};
+
+    /// A main along y and a cross along x, five nodes each, woven at the origin
+    /// (the main's middle node above, the cross's below) and pressed 0.2 mm into
+    /// each other, with the cross's middle node moved off the crossing.
+    fn crossing() -> (Cables, Vec<Vec3>, StringContact) {
+        let (l, r) = (0.008, 0.66e-3);
+        let string = |family| StringInput { name: "s".into(), family, diameter: 2.0 * r, density: 1100.0, modulus: 7.2e9 };
+        let mut x = Vec::new();
+        for k in -2..=2 {
+            x.push(Vec3::new(0.0, k as f64 * l, if k == 0 { r - 0.1e-3 } else { 0.0 }));
+        }
+        for k in -2..=2 {
+            x.push(Vec3::new(k as f64 * l, 0.0, if k == 0 { -r + 0.1e-3 } else { 0.0 }));
+        }
+        x[7] += Vec3::new(0.7e-3, 0.4e-3, 0.0);
+        let input = CableInput {
+            cable_nodes: vec![[0, 1], [1, 2], [2, 3], [3, 4], [5, 6], [6, 7], [7, 8], [8, 9]],
+            cable_string: vec![0, 0, 0, 0, 1, 1, 1, 1],
+            cable_rest_length: vec![l; 8],
+            strings: vec![string(StringFamily::Main), string(StringFamily::Cross)],
+        };
+        let cables = Cables::new(input, 10).unwrap();
+        let mut mass = vec![0.0; 10];
+        cables.add_mass(&mut mass);
+        let sc = StringContact::new(StringContactInput { friction: 0.0, penalty_scale: 0.25 }, &cables, &mass).unwrap();
+        (cables, x, sc)
+    }
+
+    fn evaluate(cables: &Cables, sc: &StringContact, x: &[Vec3]) -> (Vec<Vec3>, ContactTotals) {
+        let mut st = StringContactState::new(sc);
+        let mut force = vec![Vec3::zeros(); x.len()];
+        let totals = string_string_forces(cables, sc, &mut st, x, &vec![Vec3::zeros(); x.len()], &mut force);
+        (force, totals)
+    }
+
+    #[test]
+    fn centre_line_passes_the_nodes_and_turns_smoothly_across_them() {
+        let (cables, x, _) = crossing();
+        for e in [0, 1, 2, 4, 5, 6] {
+            let (end, next) = (cables.curve_point(e, 1.0), cables.curve_point(e + 1, 0.0));
+            assert!((end.position(&x) - x[cables.cable_nodes[e][1] as usize]).norm() < 1e-15);
+            assert!((end.position(&x) - next.position(&x)).norm() < 1e-15);
+            assert!((end.derivatives(&x).0 - next.derivatives(&x).0).norm() < 1e-12, "element {e}");
+            for s in [0.0, 0.3, 0.8] {
+                assert!((cables.curve_point(e, s).w.iter().sum::<f64>() - 1.0).abs() < 1e-15);
+            }
+        }
+    }
+
+    /// The forces are minus the gradient of the penalty energy ½kg², and they sum
+    /// to zero force and zero moment: the contact is conservative.
+    #[test]
+    fn crossing_forces_are_the_energy_gradient() {
+        let (cables, x, sc) = crossing();
+        let (force, totals) = evaluate(&cables, &sc, &x);
+        assert_eq!(totals.active, 1);
+        let net: Vec3 = force.iter().sum();
+        let moment: Vec3 = x.iter().zip(&force).map(|(p, f)| p.cross(f)).sum();
+        let scale = force.iter().map(|f| f.norm()).fold(0.0, f64::max);
+        assert!(scale > 1.0 && net.norm() < 1e-9 * scale && moment.norm() < 1e-9 * scale * 0.01);
+        let h = 1e-9;
+        for i in 0..x.len() {
+            for k in 0..3 {
+                let mut xp = x.clone();
+                xp[i][k] += h;
+                let mut xm = x.clone();
+                xm[i][k] -= h;
+                let g = (evaluate(&cables, &sc, &xp).1.penalty_energy - evaluate(&cables, &sc, &xm).1.penalty_energy) / (2.0 * h);
+                assert!((force[i][k] + g).abs() < 1e-4 * scale, "node {i} dir {k}: {} against {}", force[i][k], -g);
+            }
+        }
+    }
 }
