@@ -150,11 +150,20 @@ fn cable_nodes(cables: &Cables) -> impl Iterator<Item = usize> + '_ {
 #[derive(Clone, Copy)]
 struct Crossing {
     key: u64,
-    distance: f64,
     main: usize,
     cross: usize,
     main_point: CurvePoint,
     cross_point: CurvePoint,
+}
+
+/// A candidate pair of chords: their distance [m] and closest points.
+#[derive(Clone, Copy)]
+struct Chords {
+    distance: f64,
+    main: usize,
+    cross: usize,
+    s: f64,
+    t: f64,
 }
 
 /// Centre distance, as a fraction of the contact reach, above which the normal is
@@ -182,9 +191,25 @@ struct Closed {
 /// curves, so the first steps already converge quadratically.
 const CURVE_NEWTON_STEPS: usize = 3;
 
-/// The closest points (s, t) of the smooth centre lines of elements `a` and `b`,
-/// each parameter in [0, 1], from the chords' closest points `(s, t)`.
-fn closest_on_curves(cables: &Cables, x: &[Vec3], a: usize, b: usize, (mut s, mut t): (f64, f64)) -> (CurvePoint, CurvePoint) {
+/// The element and parameter of a string's centre line `s` past the ends of
+/// element `e`, walked onto its neighbours (clamped at the string's ends).
+fn walk(cables: &Cables, mut e: usize, mut s: f64) -> (usize, f64) {
+    let string = cables.cable_string[e];
+    while s > 1.0 && e + 1 < cables.element_count() && cables.cable_string[e + 1] == string {
+        (e, s) = (e + 1, s - 1.0);
+    }
+    while s < 0.0 && e > 0 && cables.cable_string[e - 1] == string {
+        (e, s) = (e - 1, s + 1.0);
+    }
+    (e, s.clamp(0.0, 1.0))
+}
+
+/// The closest points of the smooth centre lines of two strings, by Newton's
+/// method from the closest points `(s, t)` of their chords `a` and `b`, walking
+/// onto neighbouring elements where the points move past a node. Returns the
+/// elements and the two centre-line points.
+fn closest_on_curves(cables: &Cables, x: &[Vec3], a: usize, b: usize, (s, t): (f64, f64)) -> ((usize, CurvePoint), (usize, CurvePoint)) {
+    let ((mut a, mut s), (mut b, mut t)) = ((a, s), (b, t));
     let (mut pa, mut pb) = (cables.curve_point(a, s), cables.curve_point(b, t));
     for _ in 0..CURVE_NEWTON_STEPS {
         let r = pa.position(x) - pb.position(x);
@@ -196,11 +221,11 @@ fn closest_on_curves(cables: &Cables, x: &[Vec3], a: usize, b: usize, (mut s, mu
         if !(det > 0.0 && h00 > 0.0) {
             break;
         }
-        s = (s - (h11 * g0 - h01 * g1) / det).clamp(0.0, 1.0);
-        t = (t - (h00 * g1 - h01 * g0) / det).clamp(0.0, 1.0);
+        (a, s) = walk(cables, a, s - (h11 * g0 - h01 * g1) / det);
+        (b, t) = walk(cables, b, t - (h00 * g1 - h01 * g0) / det);
         (pa, pb) = (cables.curve_point(a, s), cables.curve_point(b, t));
     }
-    (pa, pb)
+    ((a, pa), (b, pb))
 }
 
 /// The contact at crossing `c`, or None when the two strings are apart.
@@ -272,9 +297,9 @@ pub fn string_string_forces(
         let (m, c) = (sc.main_elements[q as usize] as usize, sc.cross_elements[p as usize] as usize);
         let [a0, a1] = cables.cable_nodes[m].map(|i| x[i as usize]);
         let [b0, b1] = cables.cable_nodes[c].map(|i| x[i as usize]);
-        let (main_point, cross_point) = closest_on_curves(cables, x, m, c, segment_segment(a0, a1, b0, b1));
-        let distance = (main_point.position(x) - cross_point.position(x)).norm();
-        Crossing { key: key(cables.cable_string[m], cables.cable_string[c]), distance, main: m, cross: c, main_point, cross_point }
+        let (s, t) = segment_segment(a0, a1, b0, b1);
+        let d = (a0 + (a1 - a0) * s - b0 - (b1 - b0) * t).norm();
+        Chords { distance: d, main: m, cross: c, s, t }
     };
     let (groups, members, history) = (&st.group_start, &st.group_candidates, &st.history);
     let closest = |g: &[u32]| {
@@ -287,7 +312,9 @@ pub fn string_string_forces(
                 best = next;
             }
         }
-        best
+        // from the closest chords to the closest points of the smooth centre lines
+        let ((main, main_point), (cross, cross_point)) = closest_on_curves(cables, x, best.main, best.cross, (best.s, best.t));
+        Crossing { key: key(cables.cable_string[main], cables.cable_string[cross]), main, cross, main_point, cross_point }
     };
     // Each crossing's force depends only on the positions and on its own history,
     // so the crossings are evaluated in parallel; the forces are added and the
