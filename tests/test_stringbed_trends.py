@@ -76,8 +76,11 @@ def test_lower_ball_string_friction_gives_more_spin():
 # at the base shot (about 1 %, under 1 deg, 1 %), so a dependence the mesh cannot
 # explain fails it. The model does not meet it: with friction 0.01 the mains slide
 # along the crosses with the ball and snap back while it leaves, which turns tangential
-# speed into topspin (rebound angle 13.7 -> 1.8 deg, spin 221 -> 336 rad/s on the coarse
-# ball); at 0.3 the angle moves by 4 deg. The reference model found little change.
+# speed into topspin (rebound angle 14.1 -> 4.5 deg, spin 225 -> 323 rad/s on the coarse
+# ball); at 0.3 the angle moves by 3.3 deg. The reference model found little change.
+# The string-string contact is conservative (smooth centre lines), so this is not
+# energy the contact makes: with the earlier, non-conservative normal it was
+# 14.9 -> 3.1 deg and 222 -> 334 rad/s.
 # Strict: the test reports when the model comes to agree.
 @pytest.mark.xfail(strict=True, reason="string snapback: the rebound angle and spin depend on string-string "
                                        "friction more than the reference found (docs/stringbed.md)")
