@@ -115,6 +115,54 @@ impl PartStep {
     }
 }
 
+/// The element's rate terms, which the kernel and its test reference share: the
+/// foam's material viscosity and the bulk viscosity (Kirchhoff stresses added into
+/// `tau`, their power into `out.viscous_power`), and the stable step into `out.dt`,
+/// for volume ratio `j`, volumetric rate `rate` [1/s], current volume [m³],
+/// dilatational length [m] and wave speed `c` [m/s]. `l_vel` gives the velocity
+/// gradient [1/s]; only a viscous foam asks for it.
+#[allow(clippy::too_many_arguments)]
+#[inline(always)]
+pub(crate) fn rate_terms(
+    part: &Part,
+    reference: &HexReference,
+    l_vel: impl FnOnce() -> Mat3,
+    j: f64,
+    rate: f64,
+    volume: f64,
+    length: f64,
+    c: f64,
+    tau: &mut Mat3,
+    out: &mut HexOutput,
+) {
+    let mut q_speed = 0.0;
+    // The foam works in nominal stress: its stiffness is tangent · V₀Σ|Bₐ|² with the
+    // reference gradients, so its step length is the reference one (a crushed felt
+    // element is thin, but no stiffer per unit reference length than its tangent).
+    let mut step_length = length;
+    if let Material::Foam(foam) = &part.material {
+        step_length = reference.reference_length;
+        if foam.viscosity > 0.0 || foam.viscosity_quadratic > 0.0 {
+            let l_vel = l_vel();
+            let d = (l_vel + l_vel.transpose()) * 0.5;
+            let (sigma, power, eta) = foam.viscous_stress(&d);
+            *tau += sigma * j;
+            out.viscous_power += power * volume;
+            // a viscous stress η D damps the dilatational mode with ζ = q/c,
+            // q = η J l₀/(ρ₀ l²) (l₀, l: reference and current lengths; = η/(ρ₀ l)
+            // in uniaxial compression), and the step is l₀/(q + √(q² + c²))
+            q_speed += eta * j * step_length / (part.density * length * length);
+        }
+    }
+    if rate < 0.0 {
+        let q = part.density * length * (part.bulk_quadratic * part.bulk_quadratic * length * rate * rate - part.bulk_linear * c * rate);
+        *tau -= Mat3::identity() * (j * q);
+        out.viscous_power += -q * rate * volume;
+        q_speed += part.bulk_linear * c + part.bulk_quadratic * part.bulk_quadratic * length * rate.abs();
+    }
+    out.dt = step_length / (q_speed + (q_speed * q_speed + c * c).sqrt());
+}
+
 /// [`hex_kernel`] with the part's constants of the step, which the pass evaluates
 /// once per part.
 #[allow(clippy::too_many_arguments)]
@@ -171,32 +219,7 @@ pub fn hex_kernel_with(
     let volume = j * reference.volume;
     let length = dilatational_length(reference, &f_inv_t);
     let c = (modulus / part.density).sqrt();
-    let mut q_speed = 0.0;
-    // The foam works in nominal stress: its stiffness is tangent · V₀Σ|Bₐ|² with the
-    // reference gradients, so its step length is the reference one (a crushed felt
-    // element is thin, but no stiffer per unit reference length than its tangent).
-    let mut step_length = length;
-    if let Material::Foam(foam) = &part.material {
-        step_length = reference.reference_length;
-        if foam.viscosity > 0.0 || foam.viscosity_quadratic > 0.0 {
-            let l_vel = f_dot * f_inv_t.transpose();
-            let d = (l_vel + l_vel.transpose()) * 0.5;
-            let (sigma, power, eta) = foam.viscous_stress(&d);
-            tau += sigma * j;
-            out.viscous_power += power * volume;
-            // a viscous stress η D damps the dilatational mode with ζ = q/c,
-            // q = η J l₀/(ρ₀ l²) (l₀, l: reference and current lengths; = η/(ρ₀ l)
-            // in uniaxial compression), and the step is l₀/(q + √(q² + c²))
-            q_speed += eta * j * step_length / (part.density * length * length);
-        }
-    }
-    if rate < 0.0 {
-        let q = part.density * length * (part.bulk_quadratic * part.bulk_quadratic * length * rate * rate - part.bulk_linear * c * rate);
-        tau -= Mat3::identity() * (j * q);
-        out.viscous_power += -q * rate * volume;
-        q_speed += part.bulk_linear * c + part.bulk_quadratic * part.bulk_quadratic * length * rate.abs();
-    }
-    out.dt = step_length / (q_speed + (q_speed * q_speed + c * c).sqrt());
+    rate_terms(part, reference, || f_dot * f_inv_t.transpose(), j, rate, volume, length, c, &mut tau, &mut out);
     let p = tau * f_inv_t;
     // Hourglass moduli: the rubber's instantaneous ones (E = 3G, nearly
     // incompressible); a crushed foam is far stiffer than its initial modulus, so

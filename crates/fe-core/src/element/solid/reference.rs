@@ -3,7 +3,7 @@
 //! statement of the formulas that the fast kernel is tested against.
 
 use crate::element::hex8::HexReference;
-use crate::element::solid::{HexOutput, SolidOptions};
+use crate::element::solid::{rate_terms, HexOutput, SolidOptions};
 use crate::material::prony::PRONY_MAX_TERMS;
 use crate::material::Material;
 use crate::model::Part;
@@ -82,31 +82,7 @@ pub fn hex_kernel_with(
     let volume = j * reference.volume;
     let length = dilatational_length(reference, &f_inv);
     let c = (modulus / part.density).sqrt();
-    let mut q_speed = 0.0;
-    // The foam works in nominal stress: its stiffness is tangent · V₀Σ|Bₐ|² with the
-    // reference gradients, so its step length is the reference one (a crushed felt
-    // element is thin, but no stiffer per unit reference length than its tangent).
-    let mut step_length = length;
-    if let Material::Foam(foam) = &part.material {
-        step_length = reference.reference_length;
-        if foam.viscosity > 0.0 || foam.viscosity_quadratic > 0.0 {
-            let d = (l_vel + l_vel.transpose()) * 0.5;
-            let (sigma, power, eta) = foam.viscous_stress(&d);
-            tau += sigma * j;
-            out.viscous_power += power * volume;
-            // a viscous stress η D damps the dilatational mode with ζ = q/c,
-            // q = η J l₀/(ρ₀ l²) (l₀, l: reference and current lengths; = η/(ρ₀ l)
-            // in uniaxial compression), and the step is l₀/(q + √(q² + c²))
-            q_speed += eta * j * step_length / (part.density * length * length);
-        }
-    }
-    if rate < 0.0 {
-        let q = part.density * length * (part.bulk_quadratic * part.bulk_quadratic * length * rate * rate - part.bulk_linear * c * rate);
-        tau -= Mat3::identity() * (j * q);
-        out.viscous_power += -q * rate * volume;
-        q_speed += part.bulk_linear * c + part.bulk_quadratic * part.bulk_quadratic * length * rate.abs();
-    }
-    out.dt = step_length / (q_speed + (q_speed * q_speed + c * c).sqrt());
+    rate_terms(part, reference, || l_vel, j, rate, volume, length, c, &mut tau, &mut out);
     let p = tau * f_inv.transpose();
     *force = [Vec3::zeros(); 8];
     reference.stress_forces(&p, force);
