@@ -28,10 +28,12 @@ fn impact_with(threads: usize, opts: &RunOptions) -> (State, RunOutput) {
 /// The ball's passes run once per window of string steps: on this grid about
 /// half as often as the steps, with the rebound velocity and spin those of the
 /// run that evaluates them at every step to within 0.5 % and 1 %, and the energy
-/// balanced as well.
+/// balanced as well. The contact step is held at half the penalty's step, as it
+/// was by default when the windows were built: at the default (the penalty's own
+/// step) the strings' step is the ball's here, and every window is one step long.
 #[test]
 fn subcycled_ball_matches_the_ball_run_at_every_step() {
-    let every = RunOptions { end_time: 0.012, ball_subcycling: false, ..Default::default() };
+    let every = RunOptions { end_time: 0.012, ball_subcycling: false, contact_step_ratio: 0.5, ..Default::default() };
     let (_, plain) = impact_with(0, &every);
     let (_, sub) = impact_with(0, &RunOptions { ball_subcycling: true, ..every });
     assert!(!RunOptions::default().ball_subcycling, "off by default (see RunOptions::ball_subcycling)");

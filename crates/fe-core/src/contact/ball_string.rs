@@ -192,13 +192,22 @@ fn rebuild(cables: &Cables, bs: &BallStringContact, st: &mut BallStringState, x:
     }
 }
 
-/// A ball face at the step's positions: its nodes, centroid, and the largest
-/// centroid–node distance [m], which bounds every point of the face.
+/// A ball face at the step's positions: its nodes, centroid, and what bounds it:
+/// the largest centroid–node distance `rho` [m], and a unit normal `normal` (of the
+/// diagonals) with the nodes' largest offsets from the centroid along it, `warp`
+/// [m], and across it, `rho_lateral` [m]. The face's four triangles about the
+/// centroid lie in the hull of the centroid and the nodes, so inside the ball of
+/// radius `rho` and inside the disc-shaped cylinder of radius `rho_lateral` and
+/// half-height `warp`: the distance to either set bounds the distance to the face
+/// from below (`FaceShape::bound`).
 #[derive(Debug, Clone, Copy)]
 struct FaceShape {
     quad: [Vec3; 4],
     centre: Vec3,
     rho: f64,
+    normal: Vec3,
+    warp: f64,
+    rho_lateral: f64,
 }
 
 impl FaceShape {
@@ -206,7 +215,38 @@ impl FaceShape {
         let quad = bs.ball_faces[f as usize].map(|n| x[n as usize]);
         let centre = (quad[0] + quad[1] + quad[2] + quad[3]) * 0.25;
         let rho = quad.iter().map(|q| (q - centre).norm()).fold(0.0, f64::max);
-        Self { quad, centre, rho }
+        let diagonals = (quad[2] - quad[0]).cross(&(quad[3] - quad[1]));
+        let length = diagonals.norm();
+        if !(length > 0.0) {
+            // no plane: the cylinder is the ball's own bound
+            return Self { quad, centre, rho, normal: Vec3::zeros(), warp: rho, rho_lateral: rho };
+        }
+        let normal = diagonals / length;
+        let (mut warp, mut lateral) = (0.0f64, 0.0f64);
+        for q in &quad {
+            let v = q - centre;
+            let along = v.dot(&normal);
+            warp = warp.max(along.abs());
+            lateral = lateral.max((v - normal * along).norm());
+        }
+        Self { quad, centre, rho, normal, warp, rho_lateral: lateral }
+    }
+
+    /// A lower bound [m] of the distance from the point `p` to the face, with
+    /// `v = p − centre`: the larger of the distances to the ball and to the
+    /// cylinder that hold the face, less a margin far above their rounding. The
+    /// cylinder's is the tighter one off the face's plane, where the ball's leaves
+    /// every neighbouring face in reach.
+    #[inline]
+    fn bound(&self, v: Vec3) -> f64 {
+        let squared = v.norm_squared();
+        let distance = squared.sqrt();
+        let along = v.dot(&self.normal);
+        let lateral = (squared - along * along).max(0.0).sqrt();
+        let (across, off) = ((lateral - self.rho_lateral).max(0.0), (along.abs() - self.warp).max(0.0));
+        let cylinder = (across * across + off * off).sqrt();
+        let bound = (distance - self.rho).max(cylinder);
+        bound - 1e-9 * (distance + self.rho) - 1e-15
     }
 }
 
@@ -289,7 +329,10 @@ fn closest_faces(
             // within reach, spares the root of the faces out of reach
             let limit = (reach + face.rho) * (1.0 + 1e-9);
             if v.norm_squared() <= limit * limit {
-                order.push((v.norm() - face.rho, k));
+                let bound = face.bound(v);
+                if bound <= reach {
+                    order.push((bound, k));
+                }
             }
         }
         // bounds ascending, ties by face (the run is in face order)

@@ -212,8 +212,8 @@ fn closest_on_curves(cables: &Cables, x: &[Vec3], a: usize, b: usize, (s, t): (f
     let ((mut a, mut s), (mut b, mut t)) = ((a, s), (b, t));
     let (mut pa, mut pb) = (cables.curve_point(a, s), cables.curve_point(b, t));
     for _ in 0..CURVE_NEWTON_STEPS {
-        let r = pa.position(x) - pb.position(x);
-        let ((a1, a2), (b1, b2)) = (pa.derivatives(x), pb.derivatives(x));
+        let ((a0, a1, a2), (b0, b1, b2)) = (pa.evaluate(x), pb.evaluate(x));
+        let r = a0 - b0;
         // stationary |A(s) − B(t)|²: gradient (r·A′, −r·B′), Hessian below
         let (g0, g1) = (r.dot(&a1), -r.dot(&b1));
         let (h00, h11, h01) = (a1.dot(&a1) + r.dot(&a2), b1.dot(&b1) - r.dot(&b2), -a1.dot(&b1));

@@ -305,6 +305,21 @@ impl CurvePoint {
         (Self::sum(x, &self.nodes, &self.dw), Self::sum(x, &self.nodes, &self.ddw))
     }
 
+    /// Position and first and second derivatives [m], from one read of the four
+    /// nodes: the sums of `position` and `derivatives`, term by term in the same
+    /// order, so the same bits.
+    #[inline]
+    pub fn evaluate(&self, x: &[Vec3]) -> (Vec3, Vec3, Vec3) {
+        let (mut p, mut d1, mut d2) = (Vec3::zeros(), Vec3::zeros(), Vec3::zeros());
+        for k in 0..4 {
+            let xk = x[self.nodes[k] as usize];
+            p += xk * self.w[k];
+            d1 += xk * self.dw[k];
+            d2 += xk * self.ddw[k];
+        }
+        (p, d1, d2)
+    }
+
     /// The weighted sum of a nodal field `v` (displacements) at the point.
     pub fn of(&self, v: &[Vec3]) -> Vec3 {
         Self::sum(v, &self.nodes, &self.w)

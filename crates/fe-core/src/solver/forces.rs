@@ -182,6 +182,15 @@ pub fn evaluate(
 /// [`evaluate`], except that with `held` (the totals of the evaluation that last
 /// ran them) the solid and gas passes do not run: their forces stay in `forces`
 /// and their totals are copied from `held`.
+///
+/// The ball's passes (solid, gas) and the strings' (cables, then the contacts)
+/// read only the positions and write only their own arrays and histories, so the
+/// two groups run concurrently (`rayon::join`) and the threads that finish one
+/// group's parallel loops take work from the other's: the string contacts'
+/// short serial parts no longer leave a core idle. Every pass's result is what it
+/// is when the passes run one after another, so the bits do not depend on the
+/// thread count. `PassTotals::clock` is then each pass's own wall time, and the
+/// passes overlap.
 pub fn evaluate_holding(
     model: &Model,
     state: &mut State,
@@ -191,17 +200,24 @@ pub fn evaluate_holding(
     opts: SolidOptions,
     held: Option<&PassTotals>,
 ) -> Result<PassTotals, Inverted> {
-    let mut t = PassTotals { dt_element: f64::INFINITY, dt_solid: f64::INFINITY, dt_cable: f64::INFINITY, ..Default::default() };
-    let clock = Instant::now();
-    if let Some(h) = held {
-        (t.dt_solid, t.dt_solid_index) = (h.dt_solid, h.dt_solid_index);
-        (t.strain_energy, t.hourglass_energy, t.viscous_power) = (h.strain_energy, h.hourglass_energy, h.viscous_power);
-    } else {
+    let State { node_x, node_v, hex_history, plane, string_contact, ball_string, .. } = state;
+    let (x, v) = (&node_x[..], &node_v[..]);
+    let Forces { solid, cable, gas, load, contact, friction, string_contact: string_force, ball_string: ball_force, .. } = forces;
+    let Buffers { solid: solid_buffers, cable: cable_buffers } = buffers;
+    let ball = || -> Result<PassTotals, Inverted> {
+        let mut t = PassTotals { dt_solid: f64::INFINITY, ..Default::default() };
+        let clock = Instant::now();
+        if let Some(h) = held {
+            (t.dt_solid, t.dt_solid_index) = (h.dt_solid, h.dt_solid_index);
+            (t.strain_energy, t.hourglass_energy, t.viscous_power) = (h.strain_energy, h.hourglass_energy, h.viscous_power);
+            (t.gas_volume, t.gas_pressure) = (h.gas_volume, h.gas_pressure);
+            return Ok(t);
+        }
         if model.hex_count() > 0 {
-            solid_forces(model, &state.node_x, &state.node_v, &mut state.hex_history, &mut buffers.solid, opts, &mut forces.solid)?;
+            solid_forces(model, x, v, hex_history, solid_buffers, opts, solid)?;
         }
         // fixed-order reductions keep the totals bit-identical for any thread count
-        for (e, o) in buffers.solid.hex_out.iter().enumerate() {
+        for (e, o) in solid_buffers.hex_out.iter().enumerate() {
             if o.dt < t.dt_solid {
                 t.dt_solid = o.dt;
                 t.dt_solid_index = StepLimiter::Hex(e);
@@ -210,61 +226,79 @@ pub fn evaluate_holding(
             t.hourglass_energy += o.hourglass_energy;
             t.viscous_power += o.viscous_power;
         }
-    }
-    (t.dt_element, t.dt_element_index) = (t.dt_solid, t.dt_solid_index);
-    t.clock[0] = clock.elapsed().as_secs_f64();
-
-    let clock = Instant::now();
-    if let Some(cables) = &model.cables {
-        cable_forces(cables, &state.node_x, &mut buffers.cable, &mut forces.cable);
-        for (e, o) in buffers.cable.cable_out.iter().enumerate() {
-            if o.dt < t.dt_cable {
-                t.dt_cable = o.dt;
-                if o.dt < t.dt_element {
-                    t.dt_element = o.dt;
-                    t.dt_element_index = StepLimiter::Cable(e);
-                }
+        t.clock[0] = clock.elapsed().as_secs_f64();
+        let clock = Instant::now();
+        if let Some(g) = &model.gas {
+            zero(gas);
+            (t.gas_volume, t.gas_pressure) = g.forces(x, gas);
+        }
+        t.clock[2] = clock.elapsed().as_secs_f64();
+        Ok(t)
+    };
+    let strings = || -> PassTotals {
+        let mut t = PassTotals { dt_cable: f64::INFINITY, ..Default::default() };
+        let clock = Instant::now();
+        if let Some(cables) = &model.cables {
+            cable_forces(cables, x, cable_buffers, cable);
+            for o in &cable_buffers.cable_out {
+                t.dt_cable = t.dt_cable.min(o.dt);
+                t.cable_energy += o.strain_energy;
             }
-            t.cable_energy += o.strain_energy;
+        }
+        t.clock[1] = clock.elapsed().as_secs_f64();
+        let clock = Instant::now();
+        // a pass the model lacks leaves its array as `Forces::new` made it, all zero
+        if let (Some(p), Some(ps)) = (&model.plane, plane.as_mut()) {
+            zero(contact);
+            zero(friction);
+            t.plane = plane_forces(p, ps, x, dx, contact, friction);
+        }
+        if let (Some(cables), Some(sc), Some(st)) = (&model.cables, &model.string_contact, string_contact.as_mut()) {
+            zero(string_force);
+            t.string_contact = string_string_forces(cables, sc, st, x, dx, string_force);
+        }
+        if let (Some(cables), Some(bs), Some(st)) = (&model.cables, &model.ball_string, ball_string.as_mut()) {
+            zero(ball_force);
+            t.ball_string = ball_string_forces(cables, bs, &model.node_mass, st, x, dx, ball_force);
+        }
+        t.clock[3] = clock.elapsed().as_secs_f64();
+        t
+    };
+    let (ball, strings) = rayon::join(ball, strings);
+    let b = ball?;
+    let mut t = PassTotals {
+        dt_element: b.dt_solid,
+        dt_element_index: b.dt_solid_index,
+        dt_solid: b.dt_solid,
+        dt_solid_index: b.dt_solid_index,
+        dt_cable: strings.dt_cable,
+        strain_energy: b.strain_energy,
+        hourglass_energy: b.hourglass_energy,
+        viscous_power: b.viscous_power,
+        cable_energy: strings.cable_energy,
+        gas_volume: b.gas_volume,
+        gas_pressure: b.gas_pressure,
+        plane: strings.plane,
+        string_contact: strings.string_contact,
+        ball_string: strings.ball_string,
+        clock: [b.clock[0], strings.clock[1], b.clock[2], strings.clock[3]],
+    };
+    // the first cable at the least step, as a scan of every element after the solids
+    for (e, o) in cable_buffers.cable_out.iter().enumerate() {
+        if o.dt < t.dt_element {
+            t.dt_element = o.dt;
+            t.dt_element_index = StepLimiter::Cable(e);
         }
     }
-    t.clock[1] = clock.elapsed().as_secs_f64();
 
     let clock = Instant::now();
-    if let Some(h) = held {
-        (t.gas_volume, t.gas_pressure) = (h.gas_volume, h.gas_pressure);
-    } else {
-        if let Some(gas) = &model.gas {
-            zero(&mut forces.gas);
-            let (v, p) = gas.forces(&state.node_x, &mut forces.gas);
-            t.gas_volume = v;
-            t.gas_pressure = p;
-        }
-    }
     if !model.node_load.is_empty() {
-        zero(&mut forces.load);
+        zero(load);
     }
     for &(i, f) in &model.node_load {
-        forces.load[i as usize] += f;
-    }
-    t.clock[2] = clock.elapsed().as_secs_f64();
-
-    let clock = Instant::now();
-    // a pass the model lacks leaves its array as `Forces::new` made it, all zero
-    if let (Some(plane), Some(ps)) = (&model.plane, state.plane.as_mut()) {
-        zero(&mut forces.contact);
-        zero(&mut forces.friction);
-        t.plane = plane_forces(plane, ps, &state.node_x, dx, &mut forces.contact, &mut forces.friction);
-    }
-    if let (Some(cables), Some(sc), Some(st)) = (&model.cables, &model.string_contact, state.string_contact.as_mut()) {
-        zero(&mut forces.string_contact);
-        t.string_contact = string_string_forces(cables, sc, st, &state.node_x, dx, &mut forces.string_contact);
-    }
-    if let (Some(cables), Some(bs), Some(st)) = (&model.cables, &model.ball_string, state.ball_string.as_mut()) {
-        zero(&mut forces.ball_string);
-        t.ball_string = ball_string_forces(cables, bs, &model.node_mass, st, &state.node_x, dx, &mut forces.ball_string);
+        load[i as usize] += f;
     }
     forces.sum_passes();
-    t.clock[3] = clock.elapsed().as_secs_f64();
+    t.clock[2] += clock.elapsed().as_secs_f64();
     Ok(t)
 }

@@ -68,7 +68,7 @@ impl Default for RunOptions {
             separation_time: 2e-4,
             dt_collapse_ratio: 1e-3,
             dt_growth: 0.01,
-            contact_step_ratio: 0.5,
+            contact_step_ratio: 1.0,
             ball_subcycling: false,
         }
     }

@@ -17,13 +17,19 @@
 //!
 //! While the ball is near the strings the run also keeps the step at most
 //! `RunOptions::contact_step_ratio` of the step Δt₀ that the ball–string penalty is
-//! tied to (k = s·m/Δt₀²), for accuracy rather than stability: at Δt₀ the
-//! stick–slip history of the ball–string contacts scatters the rebound spin by
-//! about ±1.5 % with the step (30 m/s, 40 deg, 200 rad/s backspin, coarse ball,
-//! friction 0.2: 219–224 rad/s for step choices near Δt₀, 225 rad/s with steps of
-//! 0.25–0.5 µs), which hides the 2 % a friction change makes; at Δt₀/2 it is
-//! within about 1 %. The felt's step from its current length had kept the contact
-//! at 0.3–0.6 µs; from its reference length most of the contact ran at Δt₀.
+//! tied to (k = s·m/Δt₀²), for accuracy rather than stability (s = 0.1 is stable
+//! far beyond Δt₀). With the string–string contact of the time (tangent normal, not
+//! conservative) the stick–slip history scattered the rebound spin by about ±1.5 %
+//! with the step near Δt₀, and the limit was Δt₀/2. With the conservative contact on
+//! the strings' centre lines the ratio no longer shows: 30 m/s, 40 deg, 200 rad/s
+//! backspin, head-clamped, default ball, at Δt₀/4, Δt₀/2, 0.7 Δt₀ and Δt₀ give
+//! 20.98–20.99 m/s, 14.61–14.66 deg and 221.0–221.6 rad/s (ball–string friction 0.2:
+//! 248.0–248.3 rad/s; string friction 0.01: 312.6–314.3 rad/s), the coarse ball
+//! 227.0–228.1 rad/s (friction 0.2: 258.9–259.8), and the spin of the 21 m/s
+//! high-backspin cells (B 400 and 600 at the centre and the tip), whose spin is
+//! the most sensitive, scatters no less at Δt₀/4 and Δt₀/2 than at Δt₀ (72.8–77.1
+//! rad/s at the centre, B 600). So the ratio is 1: 4186 instead of 5127 steps on
+//! that impact, 2821 instead of 3992 on the free racket (28 m/s, 23 deg).
 
 /// Step [s] of the next increment from the stable step `dt_stable` [s] of the
 /// current state and the previous step `dt_prev` [s] (≤ 0: none yet).
