@@ -187,6 +187,10 @@ def cmd_racket(a) -> int:
             out[k] = s[k]
     out["steps"] = s["steps"]
     out["wall_time_s"] = s["wall_time_s"]
+    # the frame's ring-down after the impact, and the whole run from the cached ball and bed [s]
+    for k in ("tail_steps", "tail_wall_time_s", "total_time_s"):
+        if k in s:
+            out[k] = s[k]
     out["threads"] = s["threads"]
     out["pass_seconds"] = s["pass_seconds"]
     if a.json:

@@ -94,6 +94,10 @@ pub struct StringContactState {
     /// candidates, so a step picks each pair's closest segments without a sort.
     pub group_candidates: Vec<u32>,
     pub group_start: Vec<u32>,
+    /// Each group's closest centre-line points of the last step (element and
+    /// parameter on the main, then on the cross), where Newton's method starts
+    /// this step; none after a rebuild of the groups.
+    pub group_points: Vec<Option<(usize, f64, usize, f64)>>,
 }
 
 impl StringContactState {
@@ -105,6 +109,7 @@ impl StringContactState {
             dissipated: 0.0,
             group_candidates: Vec::new(),
             group_start: Vec::new(),
+            group_points: Vec::new(),
         }
     }
 }
@@ -140,6 +145,8 @@ fn rebuild(cables: &Cables, sc: &StringContact, st: &mut StringContactState, x: 
     }
     st.group_start.push(order.len() as u32);
     st.group_candidates = order;
+    st.group_points.clear();
+    st.group_points.resize(st.group_start.len() - 1, None);
 }
 
 fn cable_nodes(cables: &Cables) -> impl Iterator<Item = usize> + '_ {
@@ -186,10 +193,17 @@ struct Closed {
     stick_energy: f64,
 }
 
-/// Newton steps from the closest points of the two chords to those of the two
-/// smooth centre lines; a crossing is two nearly perpendicular, nearly straight
-/// curves, so the first steps already converge quadratically.
+/// Most Newton steps to the closest points of the two smooth centre lines, from
+/// those of the two chords or from the last step's; a crossing is two nearly
+/// perpendicular, nearly straight curves, so the first steps already converge
+/// quadratically.
 const CURVE_NEWTON_STEPS: usize = 3;
+
+/// Newton step |Δs| + |Δt| (element parameters) below which the closest points
+/// are taken as found, and the step is not taken: for elements of a few mm, a few
+/// thousandths of a nanometre. From the last step's points (strings move about a
+/// micrometre a step) one Newton step gets there.
+const CURVE_TOLERANCE: f64 = 1e-12;
 
 /// The element and parameter of a string's centre line `s` past the ends of
 /// element `e`, walked onto its neighbours (clamped at the string's ends).
@@ -205,11 +219,11 @@ fn walk(cables: &Cables, mut e: usize, mut s: f64) -> (usize, f64) {
 }
 
 /// The closest points of the smooth centre lines of two strings, by Newton's
-/// method from the closest points `(s, t)` of their chords `a` and `b`, walking
-/// onto neighbouring elements where the points move past a node. Returns the
-/// elements and the two centre-line points.
-fn closest_on_curves(cables: &Cables, x: &[Vec3], a: usize, b: usize, (s, t): (f64, f64)) -> ((usize, CurvePoint), (usize, CurvePoint)) {
-    let ((mut a, mut s), (mut b, mut t)) = ((a, s), (b, t));
+/// method from the points at `s` on element `a` and `t` on element `b` (the
+/// closest points of two chords, or the last step's), walking onto neighbouring
+/// elements where the points move past a node. Returns the elements, parameters
+/// and centre-line points.
+fn closest_on_curves(cables: &Cables, x: &[Vec3], (mut a, mut s): (usize, f64), (mut b, mut t): (usize, f64)) -> CurvePair {
     let (mut pa, mut pb) = (cables.curve_point(a, s), cables.curve_point(b, t));
     for _ in 0..CURVE_NEWTON_STEPS {
         let ((a0, a1, a2), (b0, b1, b2)) = (pa.evaluate(x), pb.evaluate(x));
@@ -221,11 +235,24 @@ fn closest_on_curves(cables: &Cables, x: &[Vec3], a: usize, b: usize, (s, t): (f
         if !(det > 0.0 && h00 > 0.0) {
             break;
         }
-        (a, s) = walk(cables, a, s - (h11 * g0 - h01 * g1) / det);
-        (b, t) = walk(cables, b, t - (h00 * g1 - h01 * g0) / det);
+        let (ds, dt) = ((h11 * g0 - h01 * g1) / det, (h00 * g1 - h01 * g0) / det);
+        if ds.abs() + dt.abs() < CURVE_TOLERANCE {
+            break;
+        }
+        (a, s) = walk(cables, a, s - ds);
+        (b, t) = walk(cables, b, t - dt);
         (pa, pb) = (cables.curve_point(a, s), cables.curve_point(b, t));
     }
-    ((a, pa), (b, pb))
+    CurvePair { main: (a, s), cross: (b, t), main_point: pa, cross_point: pb }
+}
+
+/// The closest centre-line points of a crossing: element and parameter of each.
+#[derive(Clone, Copy)]
+struct CurvePair {
+    main: (usize, f64),
+    cross: (usize, f64),
+    main_point: CurvePoint,
+    cross_point: CurvePoint,
 }
 
 /// The contact at crossing `c`, or None when the two strings are apart.
@@ -301,28 +328,52 @@ pub fn string_string_forces(
         let d = (a0 + (a1 - a0) * s - b0 - (b1 - b0) * t).norm();
         Chords { distance: d, main: m, cross: c, s, t }
     };
-    let (groups, members, history) = (&st.group_start, &st.group_candidates, &st.history);
-    let closest = |g: &[u32]| {
-        let members = &members[g[0] as usize..g[1] as usize];
-        let mut best = candidate(members[0]);
-        for &c in &members[1..] {
-            let next = candidate(c);
-            // members come by (main, cross), so a tie in distance keeps the first
-            if next.distance.total_cmp(&best.distance).is_lt() {
-                best = next;
+    let (groups, members, history, last) = (&st.group_start, &st.group_candidates, &st.history, &st.group_points);
+    let closest = |g: usize| {
+        // from the last step's closest points, which the strings have moved a
+        // micrometre or so from; after a rebuild, from the closest chords
+        let pair = match last[g] {
+            Some((a, s, b, t)) => closest_on_curves(cables, x, (a, s), (b, t)),
+            None => {
+                let members = &members[groups[g] as usize..groups[g + 1] as usize];
+                let mut best = candidate(members[0]);
+                for &c in &members[1..] {
+                    let next = candidate(c);
+                    // members come by (main, cross), so a tie in distance keeps the first
+                    if next.distance.total_cmp(&best.distance).is_lt() {
+                        best = next;
+                    }
+                }
+                // from the closest chords to the closest points of the smooth centre lines
+                closest_on_curves(cables, x, (best.main, best.s), (best.cross, best.t))
             }
-        }
-        // from the closest chords to the closest points of the smooth centre lines
-        let ((main, main_point), (cross, cross_point)) = closest_on_curves(cables, x, best.main, best.cross, (best.s, best.t));
-        Crossing { key: key(cables.cable_string[main], cables.cable_string[cross]), main, cross, main_point, cross_point }
+        };
+        let (main, cross) = (pair.main.0, pair.cross.0);
+        let crossing = Crossing {
+            key: key(cables.cable_string[main], cables.cable_string[cross]),
+            main,
+            cross,
+            main_point: pair.main_point,
+            cross_point: pair.cross_point,
+        };
+        (crossing, (main, pair.main.1, cross, pair.cross.1))
     };
     // Each crossing's force depends only on the positions and on its own history,
     // so the crossings are evaluated in parallel; the forces are added and the
     // histories and totals kept in crossing order afterwards, the same operations
     // in the same order whatever the thread count.
-    let evaluate = |g: &[u32]| closed(cables, sc, x, dx, history, closest(g));
-    let closed: Vec<Option<Closed>> =
-        if groups.len() > PARALLEL_CROSSINGS { groups.par_windows(2).map(evaluate).collect() } else { groups.windows(2).map(evaluate).collect() };
+    let evaluate = |g: usize| {
+        let (crossing, points) = closest(g);
+        (closed(cables, sc, x, dx, history, crossing), points)
+    };
+    let count = groups.len().saturating_sub(1);
+    let found: Vec<(Option<Closed>, (usize, f64, usize, f64))> =
+        if count > PARALLEL_CROSSINGS { (0..count).into_par_iter().map(evaluate).collect() } else { (0..count).map(evaluate).collect() };
+    let mut closed = Vec::with_capacity(found.len());
+    for (g, (c, points)) in found.into_iter().enumerate() {
+        st.group_points[g] = Some(points);
+        closed.push(c);
+    }
 
     let mut t = ContactTotals::default();
     for c in closed.into_iter().flatten() {
@@ -391,6 +442,40 @@ mod tests {
             for s in [0.0, 0.3, 0.8] {
                 assert!((cables.curve_point(e, s).w.iter().sum::<f64>() - 1.0).abs() < 1e-15);
             }
+        }
+    }
+
+    /// Newton's method from the last step's closest points finds the points (and so
+    /// the forces) that a search from the closest chords finds, after the strings
+    /// have moved, one node past an element's length.
+    #[test]
+    fn closest_points_from_the_last_step_match_a_fresh_search() {
+        let (cables, x, sc) = crossing();
+        let mut st = StringContactState::new(&sc);
+        let dx = vec![Vec3::zeros(); x.len()];
+        let mut force = vec![Vec3::zeros(); x.len()];
+        string_string_forces(&cables, &sc, &mut st, &x, &dx, &mut force);
+        let mut moved = x.clone();
+        for (i, p) in moved.iter_mut().enumerate() {
+            *p += Vec3::new(0.3e-6 * i as f64, -0.2e-6, 0.1e-6 * (i % 3) as f64);
+        }
+        // slide the cross along the main past the main's middle node, less than
+        // half the candidate skin: the groups stand, and Newton starts from the last points
+        for p in &mut moved[5..10] {
+            p.y -= 1.2e-3;
+        }
+        let (before, builds) = (st.group_points[0].expect("a crossing"), st.verlet.builds);
+        let mut warm = vec![Vec3::zeros(); x.len()];
+        let tw = string_string_forces(&cables, &sc, &mut st, &moved, &dx, &mut warm);
+        let (cold, tc) = evaluate(&cables, &sc, &moved);
+        let after = st.group_points[0].expect("a crossing");
+        assert_eq!(st.verlet.builds, builds, "no rebuild: the search started from the last points");
+        assert_ne!(before.0, after.0, "the crossing moved onto another element of the main");
+        assert_eq!(tw.active, 1);
+        assert_eq!(tw.active, tc.active);
+        let scale = cold.iter().map(|f| f.norm()).fold(0.0, f64::max);
+        for (w, c) in warm.iter().zip(&cold) {
+            assert!((w - c).norm() < 1e-9 * scale, "{w:?} against {c:?}");
         }
     }
 

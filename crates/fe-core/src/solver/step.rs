@@ -21,15 +21,18 @@
 //! far beyond Δt₀). With the string–string contact of the time (tangent normal, not
 //! conservative) the stick–slip history scattered the rebound spin by about ±1.5 %
 //! with the step near Δt₀, and the limit was Δt₀/2. With the conservative contact on
-//! the strings' centre lines the ratio no longer shows: 30 m/s, 40 deg, 200 rad/s
+//! the strings' centre lines the ratio hardly shows: 30 m/s, 40 deg, 200 rad/s
 //! backspin, head-clamped, default ball, at Δt₀/4, Δt₀/2, 0.7 Δt₀ and Δt₀ give
 //! 20.98–20.99 m/s, 14.61–14.66 deg and 221.0–221.6 rad/s (ball–string friction 0.2:
 //! 248.0–248.3 rad/s; string friction 0.01: 312.6–314.3 rad/s), the coarse ball
-//! 227.0–228.1 rad/s (friction 0.2: 258.9–259.8), and the spin of the 21 m/s
-//! high-backspin cells (B 400 and 600 at the centre and the tip), whose spin is
-//! the most sensitive, scatters no less at Δt₀/4 and Δt₀/2 than at Δt₀ (72.8–77.1
-//! rad/s at the centre, B 600). So the ratio is 1: 4186 instead of 5127 steps on
-//! that impact, 2821 instead of 3992 on the free racket (28 m/s, 23 deg).
+//! 227.0–228.1 rad/s (friction 0.2: 258.9–259.8). Over the 53 string-bed validation
+//! impacts, Δt₀ against Δt₀/4 (3.2 times the steps) moves the rebound spin by a median
+//! of 0.25 rad/s and the speed by at most 0.5 % and the angle by 0.8 deg, but for one:
+//! 20 m/s, 60 deg, 600 rad/s backspin on the 150 N bed, where the rebound spin is 84
+//! rad/s at Δt₀/8 to 0.35 Δt₀ and 52–54 rad/s at 0.7 Δt₀ and Δt₀ (76 at Δt₀/2), and the
+//! speed 4.7 % and the angle 4.7 deg higher: a shot whose outcome turns on the
+//! stick–slip history (docs/stringbed.md). The ratio is 1: 4186 instead of 5127 steps
+//! on that head-clamped impact, 2821 instead of 3992 on the free racket (28 m/s, 23 deg).
 
 /// Step [s] of the next increment from the stable step `dt_stable` [s] of the
 /// current state and the previous step `dt_prev` [s] (≤ 0: none yet).
