@@ -96,6 +96,8 @@ def test_low_speed_racket_impact_rebounds_with_topspin_and_balanced_energy():
     (["--pattern", "20x20"], ["pattern"]),
     (["--string", "steel"], ["string"]),
     (["--mount", "wobbly"], ["mount"]),
+    (["--contact-step-ratio", "0"], ["contact_step_ratio", "(0, 1]", "penalty's step"]),
+    (["--contact-step-ratio", "1.5"], ["contact_step_ratio", "(0, 1]"]),
 ])
 def test_racket_bad_input_exits_2_with_one_line(args, words):
     p = subprocess.run([sys.executable, "-m", "tennis.cli", "racket", *args], capture_output=True, text=True)
@@ -103,6 +105,17 @@ def test_racket_bad_input_exits_2_with_one_line(args, words):
     err = p.stderr.strip()
     assert "\n" not in err and "Traceback" not in err
     assert all(w in err for w in words), err
+
+
+def test_contact_step_ratio_bounds_the_step_near_the_strings():
+    """Half the penalty's step while the ball is near the strings (from the start: the ball
+    is launched just above them): twice the steps, each at most half the penalty's step (the
+    first step of the full run), and the same rebound to within the step's own scatter."""
+    base = {"kind": "racket", "speed": 15.0, "angle": 40.0, "spin": -200.0, "at": [0.029, -0.017], "mesh": "coarse"}
+    full, half = (tennis.run(tennis.spec_from_dict({**base, "contact_step_ratio": r})) for r in (1.0, 0.5))
+    assert half.summary["steps"] > 1.8 * full.summary["steps"]
+    assert half.history["dt"].max() < 0.51 * full.history["dt"][0]
+    assert half.summary["rebound_speed"] == pytest.approx(full.summary["rebound_speed"], rel=0.02)
 
 
 def test_racket_spec_round_trips():

@@ -156,7 +156,8 @@ def _racket_spec(a) -> dict:
 
     swing = {field: getattr(a, flag) for flag, field in _SWING_FLAGS.items() if getattr(a, flag) is not None}
     d = {"kind": "racket", "at": a.at, "string": a.string, "pattern": a.pattern, "mesh": a.mesh, "racket": a.racket,
-         "modes": a.modes, "hand_torque": a.hand_torque, "vibration_time": a.vibration_time}
+         "modes": a.modes, "hand_torque": a.hand_torque, "vibration_time": a.vibration_time,
+         "contact_step_ratio": a.contact_step_ratio}
     if swing:
         if "ball_velocity" not in swing:
             raise SpecError("--ball-velocity: a swing needs the ball's court-frame velocity vx,vy,vz in m/s")
@@ -304,6 +305,9 @@ def build_parser() -> argparse.ArgumentParser:
     q.add_argument("--vibration-time", type=float, default=0.02,
                    help="ring-down of the strung frame after the ball has left [s], 0..0.2, for the handle "
                         "vibration's frequency and decay (frame mounts; 0 = none)")
+    q.add_argument("--contact-step-ratio", type=float, default=1.0,
+                   help="longest step while the ball is near the strings, as a fraction of the step the ball-string "
+                        "penalty is tied to, (0, 1], default 1; smaller resolves stick and slip more finely (more steps)")
     q.add_argument("--speed", type=float, default=None, help="inbound speed [m/s] (0, 80], default 30")
     q.add_argument("--angle", type=float, default=None, help="inbound angle from the bed normal [deg] [0, 85), default 0")
     q.add_argument("--tilt", type=float, default=None,

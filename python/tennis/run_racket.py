@@ -148,14 +148,14 @@ def run_racket(spec: RacketShot, *, threads: int = 0, end_time: float = 0.02, us
     point_v = None
     if motion is None:
         v = np.vstack([bv, np.zeros_like(bed.node_x)])
-        h = model.run(x, v, end_time=end_time, threads=threads)
+        h = model.run(x, v, end_time=end_time, threads=threads, contact_step_ratio=spec.contact_step_ratio)
     else:
         com = np.asarray(frame.core["com"], float)
         # the strings ride on the swinging frame
         v = np.vstack([bv, np.asarray(motion.frame_v, float) + np.cross(motion.frame_omega, bed.node_x - com)])
         point_v = motion.point_velocity([spec.at[0], spec.at[1], 0.0], com)
         h = model.run(x, v, end_time=end_time, threads=threads, frame_v=tuple(map(float, motion.frame_v)),
-                      frame_omega=tuple(map(float, motion.frame_omega)))
+                      frame_omega=tuple(map(float, motion.frame_omega)), contact_step_ratio=spec.contact_step_ratio)
     summary = racket_summary(h, spec, point_v=point_v)
     tail = None
     if frame is not None:

@@ -502,10 +502,12 @@ impl Model {
     /// frame_omega [rad/s], shape (3,): the frame's starting rigid motion (at rest by default);
     /// the frame nodes' velocities follow from it. frame_state: the ``frame_state`` dict of an
     /// earlier run, to go on from it (node_x must then hold the frame nodes at their positions at
-    /// the start of that run: their body offsets are taken from them).
+    /// the start of that run: their body offsets are taken from them). contact_step_ratio: the
+    /// longest step while the ball is near the strings, as a fraction (0, 1] of the step the
+    /// ball-string penalty is tied to.
     #[pyo3(signature = (node_x, node_v, *, end_time=0.02, output_interval=1e-5, dt_scale=0.9, viscoelastic=true,
                         energy_growth_limit=0.05, separation_time=2e-4, threads=0, frame_v=None, frame_omega=None,
-                        frame_state=None))]
+                        frame_state=None, contact_step_ratio=1.0))]
     #[allow(clippy::too_many_arguments)]
     fn run<'py>(
         &self,
@@ -522,6 +524,7 @@ impl Model {
         frame_v: Option<[f64; 3]>,
         frame_omega: Option<[f64; 3]>,
         frame_state: Option<&Bound<'py, PyDict>>,
+        contact_step_ratio: f64,
     ) -> PyResult<Bound<'py, PyDict>> {
         let model = &self.inner;
         let x = vec3s(&node_x, "node_x")?;
@@ -532,7 +535,13 @@ impl Model {
         if !(dt_scale > 0.0 && dt_scale <= 1.0) {
             return Err(PyValueError::new_err(format!("dt_scale = {dt_scale}: allowed (0, 1] (fraction of the stable step)")));
         }
-        let opts = RunOptions { end_time, output_interval, dt_scale, viscoelastic, energy_growth_limit, separation_time, ..Default::default() };
+        if !(contact_step_ratio > 0.0 && contact_step_ratio <= 1.0) {
+            return Err(PyValueError::new_err(format!(
+                "contact_step_ratio = {contact_step_ratio}: allowed (0, 1] (fraction of the ball-string penalty's step)"
+            )));
+        }
+        let opts =
+            RunOptions { end_time, output_interval, dt_scale, viscoelastic, energy_growth_limit, separation_time, contact_step_ratio, ..Default::default() };
         let restored = match (frame_state, &model.frame) {
             (Some(d), Some(f)) => Some(frame_state_from(d, f, &x)?),
             (Some(_), None) => return Err(PyValueError::new_err("frame_state given but the model has no frame")),

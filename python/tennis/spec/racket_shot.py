@@ -50,7 +50,10 @@ class RacketShot:
     coefficient [-]; ball_string_friction: ball-string coefficient [-], 0..2; vibration_time:
     how long the strung frame runs on alone after the ball has left [s], 0..0.2, for the
     handle vibration's frequency and decay (frame mounts; 0 = no ring-down: only the
-    in-contact vibration figures are reported); ball: BallSpec.
+    in-contact vibration figures are reported); contact_step_ratio: the longest step while the
+    ball is near the strings, as a fraction of the step the ball-string penalty is tied to [-],
+    (0, 1] (1 = that step; smaller resolves the contacts' stick and slip more finely, at the cost
+    of more steps: docs/stringbed.md); ball: BallSpec.
     """
 
     mount: str = "head-clamped"
@@ -74,6 +77,7 @@ class RacketShot:
     string_friction: float = STRING_STRING_FRICTION
     ball_string_friction: float = BALL_STRING_FRICTION
     vibration_time: float = 0.02
+    contact_step_ratio: float = 1.0
     ball: BallSpec = field(default_factory=BallSpec)
     kind: str = "racket"
 
@@ -87,6 +91,8 @@ class RacketShot:
         object.__setattr__(self, "ball_string_friction",
                            check_range("ball_string_friction", self.ball_string_friction, 0.0, 2.0, "(dimensionless)"))
         object.__setattr__(self, "vibration_time", check_range("vibration_time", self.vibration_time, 0.0, 0.2, "s"))
+        object.__setattr__(self, "contact_step_ratio", check_range("contact_step_ratio", self.contact_step_ratio, 0.0, 1.0,
+                                                                   "(fraction of the ball-string penalty's step)", lo_open=True))
         if self.frame_youngs_modulus is not None:
             object.__setattr__(self, "frame_youngs_modulus",
                                check_range("frame_youngs_modulus", self.frame_youngs_modulus, 1e9, 3e11, "Pa"))
