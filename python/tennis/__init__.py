@@ -8,11 +8,12 @@
 
 import os
 
-# numpy's OpenBLAS threads spin for a while after each call; the core's own threads use
-# every core, and the matrices numpy sees here (frame modes, small fits) gain nothing from
-# more than one, so by default OpenBLAS keeps to one thread and leaves the cores to the
-# solver (it has to be set before numpy loads; a value the user has set is kept).
-os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
+# numpy's OpenBLAS threads busy-wait for about 2^28 cycles after each call before they
+# sleep, and a run that follows the frame's matrix work found them spinning on the cores its
+# own threads need. Idle BLAS threads sleep at once with the shortest timeout (2^4), which
+# keeps BLAS parallel for the modal analyses (racket-props); it has to be set before numpy
+# loads, and a value the user has set is kept.
+os.environ.setdefault("OPENBLAS_THREAD_TIMEOUT", "4")
 
 from tennis.court import Swing, SwingShot  # noqa: E402
 from tennis.errors import SimulationError, SpecError  # noqa: E402
