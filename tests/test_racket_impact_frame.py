@@ -3,6 +3,7 @@ frame's ringing against racket/modal.py, thread determinism, free / hand /
 handle-clamped shots on the coarse ball against the head-clamped one, CLI errors."""
 
 import json
+import os
 import subprocess
 import sys
 
@@ -163,6 +164,19 @@ def test_cli_free_racket_json():
                 "modal_participation", "estimate"):
         assert key in d, key
     assert len(d["modal_participation"]) == 4
+    # the ring-down and the whole run are timed apart from the impact
+    assert d["tail_steps"] > 0 and d["total_time_s"] > d["wall_time_s"] + d["tail_wall_time_s"] > 0.0
+
+
+def test_idle_blas_threads_sleep_at_once_unless_the_user_says_otherwise():
+    """Importing tennis sets OpenBLAS's shortest idle timeout (its threads would otherwise
+    busy-wait on the solver's cores after the frame's matrix work), and keeps a user's value."""
+    show = "import os, tennis; print(os.environ['OPENBLAS_THREAD_TIMEOUT'])"
+    env = {k: v for k, v in os.environ.items() if k != "OPENBLAS_THREAD_TIMEOUT"}
+    out = subprocess.run([sys.executable, "-c", show], capture_output=True, text=True, env=env)
+    assert out.stdout.strip() == "4", out.stderr
+    out = subprocess.run([sys.executable, "-c", show], capture_output=True, text=True, env={**env, "OPENBLAS_THREAD_TIMEOUT": "12"})
+    assert out.stdout.strip() == "12", out.stderr
 
 
 @pytest.mark.parametrize("args, words", [
