@@ -97,7 +97,7 @@ pub struct StringContactState {
     /// Each group's closest centre-line points of the last step (element and
     /// parameter on the main, then on the cross), where Newton's method starts
     /// this step; none after a rebuild of the groups.
-    pub group_points: Vec<Option<(usize, f64, usize, f64)>>,
+    pub group_points: Vec<Option<((usize, f64), (usize, f64))>>,
 }
 
 impl StringContactState {
@@ -151,16 +151,6 @@ fn rebuild(cables: &Cables, sc: &StringContact, st: &mut StringContactState, x: 
 
 fn cable_nodes(cables: &Cables) -> impl Iterator<Item = usize> + '_ {
     cables.cable_nodes.iter().flat_map(|n| [n[0] as usize, n[1] as usize])
-}
-
-/// One crossing: the closest segments of a (main, cross) pair of strings.
-#[derive(Clone, Copy)]
-struct Crossing {
-    key: u64,
-    main: usize,
-    cross: usize,
-    main_point: CurvePoint,
-    cross_point: CurvePoint,
 }
 
 /// A candidate pair of chords: their distance [m] and closest points.
@@ -255,12 +245,15 @@ struct CurvePair {
     cross_point: CurvePoint,
 }
 
-/// The contact at crossing `c`, or None when the two strings are apart.
-fn closed(cables: &Cables, sc: &StringContact, x: &[Vec3], dx: &[Vec3], history: &TangentialHistory, c: Crossing) -> Option<Closed> {
+/// The contact at the crossing whose closest centre-line points are `c`, or None
+/// when the two strings are apart.
+fn closed(cables: &Cables, sc: &StringContact, x: &[Vec3], dx: &[Vec3], history: &TangentialHistory, c: &CurvePair) -> Option<Closed> {
     let (main, cross) = (c.main_point, c.cross_point);
-    let reach = cables.radius(c.main) + cables.radius(c.cross);
+    let (main_element, cross_element) = (c.main.0, c.cross.0);
+    let key = key(cables.cable_string[main_element], cables.cable_string[cross_element]);
+    let reach = cables.radius(main_element) + cables.radius(cross_element);
     let d = main.position(x) - cross.position(x);
-    let old = history.get(c.key);
+    let old = history.get(key);
     // The normal of two round strings in contact is the line between the closest
     // points of their smooth centre lines: perpendicular to both centre lines there,
     // as for two cylinders, and the gradient of the gap, so the penalty force is
@@ -286,7 +279,7 @@ fn closed(cables: &Cables, sc: &StringContact, x: &[Vec3], dx: &[Vec3], history:
     if gap >= 0.0 {
         return None;
     }
-    let k = sc.stiffness(cables.cable_string[c.main] as usize, cables.cable_string[c.cross] as usize);
+    let k = sc.stiffness(cables.cable_string[main_element] as usize, cables.cable_string[cross_element] as usize);
     let fn_mag = -k * gap;
     let rel = main.of(dx) - cross.of(dx);
     let slip = rel - n * rel.dot(&n);
@@ -296,7 +289,7 @@ fn closed(cables: &Cables, sc: &StringContact, x: &[Vec3], dx: &[Vec3], history:
         main,
         cross,
         force: n * fn_mag + ft,
-        remembered: Remembered { key: c.key, spring, normal: n },
+        remembered: Remembered { key, spring, normal: n },
         dissipated,
         penalty_energy: 0.5 * k * gap * gap,
         stick_energy: 0.5 * k * spring.norm_squared(),
@@ -332,8 +325,8 @@ pub fn string_string_forces(
     let closest = |g: usize| {
         // from the last step's closest points, which the strings have moved a
         // micrometre or so from; after a rebuild, from the closest chords
-        let pair = match last[g] {
-            Some((a, s, b, t)) => closest_on_curves(cables, x, (a, s), (b, t)),
+        match last[g] {
+            Some((main, cross)) => closest_on_curves(cables, x, main, cross),
             None => {
                 let members = &members[groups[g] as usize..groups[g + 1] as usize];
                 let mut best = candidate(members[0]);
@@ -347,36 +340,26 @@ pub fn string_string_forces(
                 // from the closest chords to the closest points of the smooth centre lines
                 closest_on_curves(cables, x, (best.main, best.s), (best.cross, best.t))
             }
-        };
-        let (main, cross) = (pair.main.0, pair.cross.0);
-        let crossing = Crossing {
-            key: key(cables.cable_string[main], cables.cable_string[cross]),
-            main,
-            cross,
-            main_point: pair.main_point,
-            cross_point: pair.cross_point,
-        };
-        (crossing, (main, pair.main.1, cross, pair.cross.1))
+        }
     };
     // Each crossing's force depends only on the positions and on its own history,
     // so the crossings are evaluated in parallel; the forces are added and the
     // histories and totals kept in crossing order afterwards, the same operations
     // in the same order whatever the thread count.
     let evaluate = |g: usize| {
-        let (crossing, points) = closest(g);
-        (closed(cables, sc, x, dx, history, crossing), points)
+        let pair = closest(g);
+        (closed(cables, sc, x, dx, history, &pair), (pair.main, pair.cross))
     };
     let count = groups.len().saturating_sub(1);
-    let found: Vec<(Option<Closed>, (usize, f64, usize, f64))> =
+    let found: Vec<(Option<Closed>, ((usize, f64), (usize, f64)))> =
         if count > PARALLEL_CROSSINGS { (0..count).into_par_iter().map(evaluate).collect() } else { (0..count).map(evaluate).collect() };
-    let mut closed = Vec::with_capacity(found.len());
-    for (g, (c, points)) in found.into_iter().enumerate() {
-        st.group_points[g] = Some(points);
-        closed.push(c);
-    }
 
     let mut t = ContactTotals::default();
-    for c in closed.into_iter().flatten() {
+    for (g, (c, points)) in found.into_iter().enumerate() {
+        st.group_points[g] = Some(points);
+        let Some(c) = c else {
+            continue;
+        };
         for k in 0..4 {
             force[c.main.nodes[k] as usize] += c.force * c.main.w[k];
             force[c.cross.nodes[k] as usize] -= c.force * c.cross.w[k];
@@ -470,7 +453,7 @@ mod tests {
         let (cold, tc) = evaluate(&cables, &sc, &moved);
         let after = st.group_points[0].expect("a crossing");
         assert_eq!(st.verlet.builds, builds, "no rebuild: the search started from the last points");
-        assert_ne!(before.0, after.0, "the crossing moved onto another element of the main");
+        assert_ne!(before.0 .0, after.0 .0, "the crossing moved onto another element of the main");
         assert_eq!(tw.active, 1);
         assert_eq!(tw.active, tc.active);
         let scale = cold.iter().map(|f| f.norm()).fold(0.0, f64::max);

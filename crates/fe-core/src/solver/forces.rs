@@ -235,13 +235,18 @@ pub fn evaluate_holding(
         t.clock[2] = clock.elapsed().as_secs_f64();
         Ok(t)
     };
-    let strings = || -> PassTotals {
+    // the strings' totals and the first cable at their least step
+    let strings = || -> (PassTotals, StepLimiter) {
         let mut t = PassTotals { dt_cable: f64::INFINITY, ..Default::default() };
+        let mut least = StepLimiter::None;
         let clock = Instant::now();
         if let Some(cables) = &model.cables {
             cable_forces(cables, x, cable_buffers, cable);
-            for o in &cable_buffers.cable_out {
-                t.dt_cable = t.dt_cable.min(o.dt);
+            for (e, o) in cable_buffers.cable_out.iter().enumerate() {
+                if o.dt < t.dt_cable {
+                    t.dt_cable = o.dt;
+                    least = StepLimiter::Cable(e);
+                }
                 t.cable_energy += o.strain_energy;
             }
         }
@@ -262,9 +267,9 @@ pub fn evaluate_holding(
             t.ball_string = ball_string_forces(cables, bs, &model.node_mass, st, x, dx, ball_force);
         }
         t.clock[3] = clock.elapsed().as_secs_f64();
-        t
+        (t, least)
     };
-    let (ball, strings) = rayon::join(ball, strings);
+    let (ball, (strings, least_cable)) = rayon::join(ball, strings);
     let b = ball?;
     let mut t = PassTotals {
         dt_element: b.dt_solid,
@@ -283,12 +288,8 @@ pub fn evaluate_holding(
         ball_string: strings.ball_string,
         clock: [b.clock[0], strings.clock[1], b.clock[2], strings.clock[3]],
     };
-    // the first cable at the least step, as a scan of every element after the solids
-    for (e, o) in cable_buffers.cable_out.iter().enumerate() {
-        if o.dt < t.dt_element {
-            t.dt_element = o.dt;
-            t.dt_element_index = StepLimiter::Cable(e);
-        }
+    if strings.dt_cable < t.dt_element {
+        (t.dt_element, t.dt_element_index) = (strings.dt_cable, least_cable);
     }
 
     let clock = Instant::now();
