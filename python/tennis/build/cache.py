@@ -15,8 +15,11 @@ from pathlib import Path
 
 import numpy as np
 
-#: bump when the core's relaxation changes what a cached state means
-CACHE_VERSION = 1
+#: bump when the core's relaxation changes what a cached state means (2: the string-string
+#: contact starts each crossing's Newton iteration from the last step's points, so a bed
+#: settles to a state that differs from the earlier one in its last digits, and every impact
+#: on it grows that into differences of up to about 1 % in the rebound spin)
+CACHE_VERSION = 2
 
 
 def cache_dir() -> Path:
