@@ -130,6 +130,25 @@ def test_frictionless_contacts_do_no_net_work_on_the_soft_bed():
     assert s["energy_error"] < 0.01
 
 
+def test_the_face_contact_puts_no_energy_in_on_the_fine_ball():
+    """On the fine ball (2.9 mm faces, hardly wider than the string) the strings lie
+    in creases of the felt and its points change faces under them. A face contact
+    whose gap was taken along the closest triangle's normal, dropped off a face's
+    rim, put 9 % of the initial energy into the bodies at 30 m/s, 40 deg, 200 rad/s
+    backspin and rebounded at 18.05 m/s against the default ball's 20.98; the signed
+    distance with its side from the contact's history leaves under 3 %, and the
+    rebound speed within 1 % of the default ball's."""
+    shot = {"kind": "racket", "mount": "head-clamped", "speed": 30.0, "angle": 40.0, "spin": -200.0,
+            "at": [0.029, -0.017]}
+    fine = tennis.run(tennis.spec_from_dict({**shot, "ball": {"mesh": "fine"}})).summary
+    default = tennis.run(tennis.spec_from_dict(shot)).summary
+    print("fine / default ball:", {k: (round(fine[k], 4), round(default[k], 4))
+                                   for k in ("rebound_speed", "rebound_angle_deg", "rebound_spin", "contact_work_ratio")})
+    assert abs(fine["contact_work_ratio"]) < 0.05
+    assert fine["rebound_speed"] == pytest.approx(default["rebound_speed"], rel=0.02)
+    assert fine["energy_error"] < 0.01
+
+
 def test_a_run_whose_contact_puts_in_energy_warns(monkeypatch):
     import tennis.run_racket as rr
 

@@ -9,15 +9,22 @@
 //!
 //! Both have a penalty normal force and Coulomb friction with tangential history
 //! (stick and slip, keyed by the contact so it survives from step to step). The
-//! stiffness is k = s·min(m_ball, m_string)/Δt₀² with m the mean nodal masses and
-//! Δt₀ the first step of the run; pass 2 divides it among the points of an element.
+//! stiffness is k = min(s·m_string, m_ball)/Δt₀² with m_string a string's nodal
+//! mass, m_ball the ball node's (pass 1) or the mean of the ball's surface nodes
+//! (pass 2) and Δt₀ the first step of the run; pass 2 divides it among the points
+//! of an element. It is the string's stiffness, so that refining the ball does not
+//! soften the contact: k = s·min(m_ball, m_string)/Δt₀² halved it on a ball of
+//! 2.9 mm faces, whose nodes are a third of a string node's mass, and the strings
+//! sank a radius into the felt. The cap keeps ω·Δt ≤ 1 on a ball node with one
+//! contact, stable with the two or three a node has at a crossing.
 
 use rayon::prelude::*;
 
 use crate::contact::broad_phase::{aabb_of, Candidates, Verlet};
-use crate::contact::closest::{point_segment, point_triangle};
+use crate::contact::closest::point_segment;
 use crate::contact::friction::coulomb;
 use crate::contact::history::{carried_spring, key, ContactTotals, Remembered, TangentialHistory};
+use crate::contact::surface::{closest_on_face, Closest, Surface};
 use crate::element::cable::Cables;
 use crate::error::ModelError;
 use crate::Vec3;
@@ -41,7 +48,8 @@ pub struct BallStringInput {
 #[derive(Debug, Clone)]
 pub struct BallStringContact {
     pub ball_nodes: Vec<u32>,
-    pub ball_faces: Vec<[u32; 4]>,
+    /// The ball's outer surface: its quads, oriented outwards, and their neighbours.
+    pub surface: Surface,
     pub friction: f64,
     pub penalty_scale: f64,
     pub points_per_element: usize,
@@ -90,7 +98,7 @@ impl BallStringContact {
         let diameter = cables.strings.iter().map(|s| s.diameter).fold(0.0, f64::max);
         Ok(Self {
             ball_nodes: input.ball_nodes,
-            ball_faces,
+            surface: Surface::new(ball_faces, n)?,
             friction: input.friction,
             penalty_scale: input.penalty_scale,
             points_per_element: input.points_per_element,
@@ -99,6 +107,15 @@ impl BallStringContact {
             skin: 2e-3_f64.max(2.0 * diameter),
             depth_limit: 4e-3,
         })
+    }
+}
+
+impl BallStringContact {
+    /// The mass [kg] whose m/Δt₀² is the penalty stiffness of a contact of string
+    /// `string` with a ball node of mass `ball_mass` [kg] (see the module note).
+    #[inline]
+    fn penalty_mass(&self, string: usize, ball_mass: f64) -> f64 {
+        (self.penalty_scale * self.string_mass[string]).min(ball_mass)
     }
 }
 
@@ -131,7 +148,7 @@ impl BallStringState {
         Self {
             dt_ref,
             node_candidates: Candidates::with_capacity(4 * bs.ball_nodes.len()),
-            point_candidates: Candidates::with_capacity(4 * bs.ball_faces.len()),
+            point_candidates: Candidates::with_capacity(4 * bs.surface.faces.len()),
             verlet: Verlet::default(),
             node_history: TangentialHistory::default(),
             point_history: TangentialHistory::default(),
@@ -167,7 +184,7 @@ fn rebuild(cables: &Cables, bs: &BallStringContact, st: &mut BallStringState, x:
         })
         .collect();
     let nodes: Vec<_> = bs.ball_nodes.iter().map(|&i| aabb_of(&[x[i as usize]], half)).collect();
-    let faces: Vec<_> = bs.ball_faces.iter().map(|q| aabb_of(&q.map(|i| x[i as usize]), half)).collect();
+    let faces: Vec<_> = bs.surface.faces.iter().map(|q| aabb_of(&q.map(|i| x[i as usize]), half)).collect();
     st.node_candidates.search(&segments, &nodes, |_, _| true);
     st.point_candidates.search(&faces, &segments, |_, _| true);
     st.verlet.built(x, watched(cables, bs));
@@ -176,7 +193,7 @@ fn rebuild(cables: &Cables, bs: &BallStringContact, st: &mut BallStringState, x:
     st.point_faces.extend(pairs.iter().map(|p| p[1]));
     st.point_faces.sort_unstable();
     st.point_faces.dedup();
-    let mut slot = vec![u32::MAX; bs.ball_faces.len()];
+    let mut slot = vec![u32::MAX; bs.surface.faces.len()];
     for (k, &f) in st.point_faces.iter().enumerate() {
         slot[f as usize] = k as u32;
     }
@@ -212,7 +229,7 @@ struct FaceShape {
 
 impl FaceShape {
     fn of(bs: &BallStringContact, x: &[Vec3], f: u32) -> Self {
-        let quad = bs.ball_faces[f as usize].map(|n| x[n as usize]);
+        let quad = bs.surface.faces[f as usize].map(|n| x[n as usize]);
         let centre = (quad[0] + quad[1] + quad[2] + quad[3]) * 0.25;
         let rho = quad.iter().map(|q| (q - centre).norm()).fold(0.0, f64::max);
         let diagonals = (quad[2] - quad[0]).cross(&(quad[3] - quad[1]));
@@ -251,50 +268,23 @@ impl FaceShape {
 }
 
 /// Farthest [m] a point of a string of radius `r` [m] can be from its closest face
-/// and still be pushed by it (pass 2: depth in [r − depth_limit, r), lateral ≤ r,
-/// so distance² = depth² + lateral² ≤ max(depth_limit − r, r)² + r²), with a
-/// margin far above the rounding of the distance as each side computes it.
+/// and still be pushed by it (pass 2: inside the ball at most `depth_limit − r`,
+/// outside it less than `r`), with a margin far above the rounding of the distance
+/// as each side computes it.
 fn contact_reach(depth_limit: f64, r: f64) -> f64 {
-    let depth = (depth_limit - r).max(r);
-    (depth * depth + r * r).sqrt() * (1.0 + 1e-9) + 1e-9
+    (depth_limit - r).max(r) * (1.0 + 1e-9) + 1e-9
 }
 
-/// Closest point of a quad face (four triangles about its centroid `c`) to `p`:
-/// (distance, outward triangle normal, weights of the quad's four nodes), from the
-/// first triangle at the least distance.
-fn closest_on_face(p: Vec3, q: [Vec3; 4], c: Vec3) -> (f64, Vec3, [f64; 4]) {
-    let weights: [[f64; 3]; 4] = std::array::from_fn(|k| point_triangle(p, c, q[k], q[(k + 1) % 4]));
-    let squared: [f64; 4] = std::array::from_fn(|k| {
-        let w = weights[k];
-        (p - (c * w[0] + q[k] * w[1] + q[(k + 1) % 4] * w[2])).norm_squared()
-    });
-    let least = squared.iter().copied().fold(f64::INFINITY, |m, d| if d < m { d } else { m });
-    // the root is monotone, so only a triangle within rounding of the least squared
-    // distance can share the least distance; the first of those wins, as in a scan
-    // of the roots of all four
-    let mut best: Option<(f64, usize)> = None;
-    for k in 0..4 {
-        if squared[k] <= least * (1.0 + 1e-12) {
-            let d = squared[k].sqrt();
-            if best.map_or(true, |(bd, _)| d < bd) {
-                best = Some((d, k));
-            }
-        }
-    }
-    let Some((d, k)) = best else {
-        return (f64::INFINITY, Vec3::z(), [0.25; 4]);
-    };
-    let (a, b, w) = (q[k], q[(k + 1) % 4], weights[k]);
-    let n = (a - c).cross(&(b - c));
-    let mut face_weights = [0.25 * w[0]; 4];
-    face_weights[k] += w[1];
-    face_weights[(k + 1) % 4] += w[2];
-    (d, n.normalize(), face_weights)
+/// A contact point of pass 2: `along` [-] of cable `element`, with its closest
+/// point on ball `face`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Point {
+    key: u64,
+    element: usize,
+    along: f64,
+    face: usize,
+    closest: Closest,
 }
-
-/// A contact point of pass 2: (key, distance [m], element, position along it [-],
-/// face, outward face normal, weights of the face's four nodes).
-type Point = (u64, f64, usize, f64, usize, Vec3, [f64; 4]);
 
 /// The closest segment of one string to a ball node in pass 1: (key, distance [m],
 /// node, element, position along it [-]).
@@ -337,41 +327,77 @@ fn closest_faces(
         }
         // bounds ascending, ties by face (the run is in face order)
         order.sort_unstable_by(|u, v| u.0.total_cmp(&v.0).then(u.1.cmp(&v.1)));
-        let mut best: Option<(f64, usize, Vec3, [f64; 4])> = None;
+        let mut best: Option<(Closest, usize)> = None;
         for &(bound, k) in order.iter() {
-            if bound > reach || best.is_some_and(|(d, ..)| bound > d) {
+            if bound > reach || best.is_some_and(|(b, _)| bound > b.distance) {
                 break;
             }
             let f = run[k][1] as usize;
             let face = &shapes[slots[k] as usize];
-            let (d, n, w) = closest_on_face(p, face.quad, face.centre);
-            if d <= reach && best.map_or(true, |(bd, bf, ..)| d < bd || (d == bd && f < bf)) {
-                best = Some((d, f, n, w));
+            let at = closest_on_face(p, face.quad, face.centre);
+            if at.distance <= reach && best.map_or(true, |(b, bf)| at.distance < b.distance || (at.distance == b.distance && f < bf)) {
+                best = Some((at, f));
             }
         }
-        if let Some((d, f, n, w)) = best {
-            points.push(((e * per + j) as u64, d, e, s, f, n, w));
+        if let Some((closest, face)) = best {
+            points.push(Point { key: (e * per + j) as u64, element: e, along: s, face, closest });
         }
     }
 }
 
-/// The gap [m] (negative: penetration) between the surface of the string at point
-/// `s` of cable element `e` and ball face `f` (unit normal `n`, closest-point
-/// weights `w`), when pass 2 pushes that point off the face; None when it does not.
-#[allow(clippy::too_many_arguments)]
-fn pushed_gap(cables: &Cables, bs: &BallStringContact, x: &[Vec3], e: usize, s: f64, f: usize, n: Vec3, w: [f64; 4]) -> Option<f64> {
-    let [a, b] = cables.cable_nodes[e].map(|i| i as usize);
-    let p = x[a] * (1.0 - s) + x[b] * s;
-    let face = bs.ball_faces[f].map(|i| i as usize);
-    let cp: Vec3 = (0..4).map(|k| x[face[k]] * w[k]).sum();
-    let r = cables.radius(e);
-    let d = p - cp;
-    let depth = d.dot(&n);
-    let gap = depth - r;
-    // a point whose closest point is on the face's rim, off to the side, is not
-    // under this face even when it lies behind the face's plane
-    let lateral = (d - n * depth).norm();
-    (!(gap >= 0.0 || gap < -bs.depth_limit || lateral > r)).then_some(gap)
+/// The gap [m] (negative: penetration) between the surface of the string at
+/// `point` and the ball's surface, and the unit normal that pushes the string out,
+/// when pass 2 pushes the point off its closest face; None when it does not. `old`
+/// is the point's contact of the last step, if it had one.
+///
+/// The gap is the signed distance to the closest point less the string's radius,
+/// and the normal is its gradient: conservative, since the distance is continuous as
+/// the closest point moves from one triangle, edge or face to the next. A gap taken
+/// along the closest triangle's normal instead jumps where a point in a crease of
+/// the felt changes its closest face.
+///
+/// The sign is the hard part. The felt, with no contact of its own, folds through
+/// itself where it wraps round a string, and there no test of the surface alone
+/// tells a side that stays put: a point at 1.7 mm from a face was seen to change
+/// sides between two steps. So a contact takes its side from its own history (see
+/// `continued_gap`), and a new contact opens only from outside (`Surface::signed`), at
+/// most half a radius deep: an approach at 60 m/s closes 0.13 mm in a step of
+/// 2.2 µs, and a deeper first gap is penalty energy no work stored (contacts that
+/// opened 1–4 mm deep gave the bodies 30 % of the ball's energy at 30 m/s, 40° on a
+/// ball of 2.9 mm faces).
+fn pushed_gap(cables: &Cables, bs: &BallStringContact, x: &[Vec3], point: &Point, old: Option<&Remembered>) -> Option<(f64, Vec3)> {
+    let [a, b] = cables.cable_nodes[point.element].map(|i| i as usize);
+    let p = x[a] * (1.0 - point.along) + x[b] * point.along;
+    let (distance, direction) = bs.surface.unsigned(x, p, point.face, &point.closest);
+    let outside = || bs.surface.signed(x, p, point.face, &point.closest).0 >= 0.0;
+    continued_gap(distance, direction, cables.radius(point.element), bs.depth_limit, old.map(|o| o.gap), outside)
+}
+
+/// The rule of `pushed_gap` for a point at `distance` [m] from its closest point
+/// on the ball, `direction` the unit vector from there to the point, for a string
+/// of radius `r` [m], with the gap [m] of the last step `last_gap`.
+///
+/// Near the surface (within `r`/4, more than a step's motion) the surface's own
+/// test tells the side: there a point can pass through the surface in a step, and
+/// there the folds of the felt are not. Farther out a contact keeps its side, so a
+/// point that the test would move to the other side at a distance was not moved
+/// there by its motion. Without a last step the point must lie `outside` and at
+/// most `r`/2 deep.
+fn continued_gap(distance: f64, direction: Vec3, r: f64, depth_limit: f64, last_gap: Option<f64>, outside: impl FnOnce() -> bool) -> Option<(f64, Vec3)> {
+    let side = match last_gap {
+        Some(gap) if distance >= 0.25 * r && gap + r != 0.0 => (gap + r).signum(),
+        Some(_) => {
+            if outside() {
+                1.0
+            } else {
+                -1.0
+            }
+        }
+        None if distance >= 0.5 * r && outside() => 1.0,
+        None => return None,
+    };
+    let gap = side * distance - r;
+    (gap < 0.0 && gap >= -depth_limit).then_some((gap, direction * side))
 }
 
 /// Ball–string contact forces [N] into `force` at positions `x` [m], with the
@@ -443,8 +469,7 @@ pub fn ball_string_forces(
             gap = -dist - r;
         }
         let string = cables.cable_string[e] as usize;
-        let m = node_mass[i].min(bs.string_mass[string]);
-        let k = bs.penalty_scale * m / dt2;
+        let k = bs.penalty_mass(string, node_mass[i]) / dt2;
         let fn_mag = -k * gap;
         let rel = dx[i] - dx[a] * (1.0 - s) - dx[b] * s;
         let slip = rel - n * rel.dot(&n);
@@ -454,7 +479,7 @@ pub fn ball_string_forces(
         force[i] += f;
         force[a] -= f * (1.0 - s);
         force[b] -= f * s;
-        st.node_history.put(Remembered { key: k_id, spring, normal: n });
+        st.node_history.put(Remembered { key: k_id, spring, normal: n, gap });
         st.dissipated += dissipated;
         t.dissipated += dissipated;
         t.penalty_energy += 0.5 * k * gap * gap;
@@ -505,19 +530,20 @@ pub fn ball_string_forces(
         points.extend(f);
     }
     st.face_shapes = shapes;
-    for &(k_id, _, e, s, f, n, w) in &points {
-        let Some(gap) = pushed_gap(cables, bs, x, e, s, f, n, w) else {
+    for point in &points {
+        let old = st.point_history.get(point.key);
+        let Some((gap, n)) = pushed_gap(cables, bs, x, point, old) else {
             continue;
         };
+        let (k_id, e, s, w) = (point.key, point.element, point.along, point.closest.weights);
         let [a, b] = cables.cable_nodes[e].map(|i| i as usize);
-        let face = bs.ball_faces[f].map(|i| i as usize);
+        let face = bs.surface.faces[point.face].map(|i| i as usize);
         let string = cables.cable_string[e] as usize;
-        let k = bs.penalty_scale * bs.ball_node_mass.min(bs.string_mass[string]) / dt2 / per as f64;
+        let k = bs.penalty_mass(string, bs.ball_node_mass) / dt2 / per as f64;
         let fn_mag = -k * gap;
         let face_dx: Vec3 = (0..4).map(|k| dx[face[k]] * w[k]).sum();
         let rel = dx[a] * (1.0 - s) + dx[b] * s - face_dx;
         let slip = rel - n * rel.dot(&n);
-        let old = st.point_history.get(k_id);
         let mut spring = carried_spring(old, n);
         let (ft, dissipated) = coulomb(&mut spring, slip, fn_mag, k, bs.friction);
         let fs = n * fn_mag + ft;
@@ -526,7 +552,7 @@ pub fn ball_string_forces(
         for k in 0..4 {
             force[face[k]] -= fs * w[k];
         }
-        st.point_history.put(Remembered { key: k_id, spring, normal: n });
+        st.point_history.put(Remembered { key: k_id, spring, normal: n, gap });
         st.dissipated += dissipated;
         t.dissipated += dissipated;
         t.penalty_energy += 0.5 * k * gap * gap;
@@ -543,59 +569,34 @@ pub fn ball_string_forces(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::contact::surface::tests::closest_on_face_by_scan;
     use crate::fixtures::{BallFixture, StringGridFixture};
     use crate::solver::{run, RunOptions};
 
-    /// The closest point of a face as a scan of all four triangles' distances finds it.
-    fn closest_on_face_by_scan(p: Vec3, q: [Vec3; 4]) -> (f64, Vec3, [f64; 4]) {
-        let c = (q[0] + q[1] + q[2] + q[3]) * 0.25;
-        let mut best = (f64::INFINITY, Vec3::z(), [0.25; 4]);
-        for k in 0..4 {
-            let (a, b) = (q[k], q[(k + 1) % 4]);
-            let w = point_triangle(p, c, a, b);
-            let d = (p - (c * w[0] + a * w[1] + b * w[2])).norm();
-            if d < best.0 {
-                let mut weights = [0.25 * w[0]; 4];
-                weights[k] += w[1];
-                weights[(k + 1) % 4] += w[2];
-                best = (d, (a - c).cross(&(b - c)).normalize(), weights);
-            }
-        }
-        best
-    }
-
     #[test]
-    fn face_distance_from_squares_matches_the_scan_of_roots_bit_for_bit() {
-        // a warped quad, and points off its faces, edges, corners and on the
-        // diagonals shared by two triangles (where the distances tie)
-        let q = [Vec3::new(0.0, 0.0, 0.0), Vec3::new(1e-2, 0.0, 1e-3), Vec3::new(1.1e-2, 0.9e-2, 0.0), Vec3::new(-1e-3, 1e-2, -1e-3)];
-        let c = (q[0] + q[1] + q[2] + q[3]) * 0.25;
-        let mut seed = 0x2545_f491_4f6c_dd1d_u64;
-        let mut unit = || {
-            seed ^= seed << 13;
-            seed ^= seed >> 7;
-            seed ^= seed << 17;
-            (seed >> 11) as f64 / (1u64 << 53) as f64
+    fn a_contact_keeps_its_side_and_a_new_one_opens_only_from_just_outside() {
+        let (r, limit, up) = (0.66e-3, 4e-3, Vec3::z());
+        // distance and last gap in radii, directions along z; returns (gap in radii, normal's z)
+        let gap = |distance: f64, direction: f64, last: Option<f64>, outside: bool| {
+            continued_gap(distance * r, up * direction, r, limit, last.map(|g| g * r), || outside).map(|(g, n)| ((g / r * 1e9).round() / 1e9, n.z))
         };
-        for i in 0..20_000 {
-            let p = if i % 2 == 0 {
-                Vec3::new(unit() * 1.6e-2 - 3e-3, unit() * 1.6e-2 - 3e-3, unit() * 8e-3 - 4e-3)
-            } else {
-                let k = i / 2 % 4;
-                c + (q[k] - c) * unit() + Vec3::z() * (unit() * 4e-3 - 2e-3)
-            };
-            let fast = closest_on_face(p, q, c);
-            let scan = closest_on_face_by_scan(p, q);
-            assert_eq!(fast.0.to_bits(), scan.0.to_bits(), "distance at {p:?}");
-            assert_eq!(fast.1, scan.1, "normal at {p:?}");
-            assert_eq!(fast.2, scan.2, "weights at {p:?}");
-        }
-    }
-
-    /// Whether pass 2 pushes point `s` of element `e` off face `f` (its own test).
-    #[allow(clippy::too_many_arguments)]
-    fn pushes(cables: &Cables, bs: &BallStringContact, x: &[Vec3], e: usize, s: f64, f: usize, n: Vec3, w: [f64; 4]) -> bool {
-        pushed_gap(cables, bs, x, e, s, f, n, w).is_some()
+        // the first touch, from outside, less than half a radius deep
+        assert_eq!(gap(0.9, 1.0, None, true), Some((-0.1, 1.0)));
+        // out of reach, too deep for a first touch, or inside: no contact
+        assert_eq!(gap(1.1, 1.0, None, true), None);
+        assert_eq!(gap(0.3, 1.0, None, true), None);
+        assert_eq!(gap(0.9, 1.0, None, false), None);
+        // approaching, then through the surface within a step: pushed back out
+        assert_eq!(gap(0.05, 1.0, Some(-0.9), true), Some((-0.95, 1.0)));
+        assert_eq!(gap(0.05, -1.0, Some(-0.95), false), Some((-1.05, 1.0)));
+        // deep inside, whatever the surface's own test says, and back out
+        assert_eq!(gap(2.6, -1.0, Some(-3.5), true), Some((-3.6, 1.0)));
+        assert_eq!(gap(0.02, 1.0, Some(-1.03), true), Some((-0.98, 1.0)));
+        // the closest point jumps to a sheet of felt on the point's other side
+        assert_eq!(gap(0.6, -1.0, Some(-0.4), false), Some((-0.4, -1.0)));
+        // the contact ends past the depth limit or once the gap opens
+        assert_eq!(gap(6.0, -1.0, Some(-6.9), true), None);
+        assert_eq!(gap(1.01, 1.0, Some(-0.01), true), None);
     }
 
     #[test]
@@ -620,7 +621,7 @@ mod tests {
                 let reach = contact_reach(bs.depth_limit, cables.radius(e)).min(search_reach);
                 let mut fast = Vec::new();
                 closest_faces(cables, bs, x, run, &bst.point_slots[start..end], &shapes, reach, &mut Vec::new(), &mut fast);
-                let fast: Vec<Point> = fast.into_iter().filter(|&(_, _, e, s, f, n, w)| pushes(cables, bs, x, e, s, f, n, w)).collect();
+                let fast: Vec<Point> = fast.into_iter().filter(|p| pushed_gap(cables, bs, x, p, bst.point_history.get(p.key)).is_some()).collect();
                 // every face of the run, every triangle, no bound: the least distance
                 // within the search reach, ties to the lower face
                 let [a, b] = cables.cable_nodes[e].map(|n| x[n as usize]);
@@ -628,21 +629,19 @@ mod tests {
                     .filter_map(|j| {
                         let s = j as f64 / per as f64;
                         let p = a + (b - a) * s;
-                        let mut best: Option<(f64, usize, Vec3, [f64; 4])> = None;
+                        let mut best: Option<(Closest, usize)> = None;
                         for &[_, f] in run {
-                            let (d, n, w) = closest_on_face_by_scan(p, bs.ball_faces[f as usize].map(|n| x[n as usize]));
-                            if d <= search_reach && best.map_or(true, |(bd, ..)| d < bd) {
-                                best = Some((d, f as usize, n, w));
+                            let at = closest_on_face_by_scan(p, bs.surface.faces[f as usize].map(|n| x[n as usize]));
+                            if at.distance <= search_reach && best.map_or(true, |(b, _)| at.distance < b.distance) {
+                                best = Some((at, f as usize));
                             }
                         }
-                        best.map(|(d, f, n, w)| ((e * per + j) as u64, d, e, s, f, n, w))
+                        best.map(|(closest, face)| Point { key: (e * per + j) as u64, element: e, along: s, face, closest })
                     })
-                    .filter(|&(_, _, e, s, f, n, w)| pushes(cables, bs, x, e, s, f, n, w))
+                    .filter(|p| pushed_gap(cables, bs, x, p, bst.point_history.get(p.key)).is_some())
                     .collect();
-                assert_eq!(fast.len(), full.len(), "element {e}");
-                for (u, v) in fast.iter().zip(&full) {
-                    assert_eq!((u.0, u.1.to_bits(), u.2, u.3.to_bits(), u.4, u.5, u.6), (v.0, v.1.to_bits(), v.2, v.3.to_bits(), v.4, v.5, v.6));
-                }
+                // the same points, faces and closest points, to the bit
+                assert_eq!(fast, full, "element {e}");
                 checked += per;
                 pushed += full.len();
             }

@@ -13,6 +13,8 @@ pub struct Remembered {
     pub spring: Vec3,
     /// Unit contact normal of the last step.
     pub normal: Vec3,
+    /// Gap of the last step [m] (negative: penetration).
+    pub gap: f64,
 }
 
 /// Contact histories, one per active contact key.

@@ -8,3 +8,4 @@ pub mod friction;
 pub mod history;
 pub mod plane;
 pub mod string_string;
+pub mod surface;

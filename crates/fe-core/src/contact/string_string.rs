@@ -289,7 +289,7 @@ fn closed(cables: &Cables, sc: &StringContact, x: &[Vec3], dx: &[Vec3], history:
         main,
         cross,
         force: n * fn_mag + ft,
-        remembered: Remembered { key, spring, normal: n },
+        remembered: Remembered { key, spring, normal: n, gap },
         dissipated,
         penalty_energy: 0.5 * k * gap * gap,
         stick_energy: 0.5 * k * spring.norm_squared(),

@@ -1,0 +1,428 @@
+//! The ball's outer surface as a closed mesh of triangles: each quad face split into
+//! four about its centroid. It gives the closest point of a face to a point and
+//! the side of the surface the point lies on, from the angle-weighted pseudo-normal
+//! of the closest point's vertex, edge or triangle (Bærentzen & Aanæs, "Signed
+//! distance computation using the angle weighted pseudonormal", IEEE TVCG 11, 2005).
+//! That test is exact for any closed, oriented, non-intersecting mesh, however
+//! sharply it is folded; the normal of the closest triangle alone calls a point
+//! outside a fold "inside" once the fold is sharper than a right angle, which the
+//! felt is when it wraps round a string.
+
+use crate::contact::closest::point_triangle;
+use crate::error::ModelError;
+use crate::Vec3;
+
+/// The closest point of one quad face to a point.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Closest {
+    /// Distance [m].
+    pub distance: f64,
+    /// Unit outward normal of the triangle holding the closest point.
+    pub normal: Vec3,
+    /// Weights of the quad's four nodes at the closest point [-].
+    pub weights: [f64; 4],
+    /// Triangle k (centroid, node k, node k+1), 0..4.
+    pub triangle: usize,
+    /// Barycentric weights in that triangle (centroid, node k, node k+1) [-]; a
+    /// zero marks the edge or vertex the closest point lies on.
+    pub triangle_weights: [f64; 3],
+}
+
+/// Closest point of a quad face (nodes `q`, centroid `c`) to `p`, from the first
+/// triangle at the least distance.
+pub fn closest_on_face(p: Vec3, q: [Vec3; 4], c: Vec3) -> Closest {
+    let weights: [[f64; 3]; 4] = std::array::from_fn(|k| point_triangle(p, c, q[k], q[(k + 1) % 4]));
+    let squared: [f64; 4] = std::array::from_fn(|k| {
+        let w = weights[k];
+        (p - (c * w[0] + q[k] * w[1] + q[(k + 1) % 4] * w[2])).norm_squared()
+    });
+    let least = squared.iter().copied().fold(f64::INFINITY, |m, d| if d < m { d } else { m });
+    // the root is monotone, so only a triangle within rounding of the least squared
+    // distance can share the least distance; the first of those wins, as in a scan
+    // of the roots of all four
+    let mut best: Option<(f64, usize)> = None;
+    for k in 0..4 {
+        if squared[k] <= least * (1.0 + 1e-12) {
+            let d = squared[k].sqrt();
+            if best.map_or(true, |(bd, _)| d < bd) {
+                best = Some((d, k));
+            }
+        }
+    }
+    let Some((distance, k)) = best else {
+        return Closest { distance: f64::INFINITY, normal: Vec3::z(), weights: [0.25; 4], triangle: 0, triangle_weights: [1.0, 0.0, 0.0] };
+    };
+    let w = weights[k];
+    let mut face_weights = [0.25 * w[0]; 4];
+    face_weights[k] += w[1];
+    face_weights[(k + 1) % 4] += w[2];
+    Closest { distance, normal: triangle_normal(q, c, k).normalize(), weights: face_weights, triangle: k, triangle_weights: w }
+}
+
+/// Outward normal of triangle k of a face, of length twice its area [m²].
+#[inline]
+fn triangle_normal(q: [Vec3; 4], c: Vec3, k: usize) -> Vec3 {
+    (q[k] - c).cross(&(q[(k + 1) % 4] - c))
+}
+
+/// Angle [rad] between `u` and `v`.
+#[inline]
+fn angle(u: Vec3, v: Vec3) -> f64 {
+    u.cross(&v).norm().atan2(u.dot(&v))
+}
+
+/// Unit normal of triangle k of a face times its angle at `corner` [rad]: the
+/// centroid (`None`) or node j of the quad.
+fn weighted(q: [Vec3; 4], c: Vec3, k: usize, corner: Option<usize>) -> Vec3 {
+    let n = triangle_normal(q, c, k);
+    let length = n.norm();
+    if !(length > 0.0) {
+        return Vec3::zeros();
+    }
+    let (a, b) = (q[k], q[(k + 1) % 4]);
+    let alpha = match corner {
+        None => angle(a - c, b - c),
+        Some(j) if j == k => angle(b - a, c - a),
+        Some(_) => angle(c - b, a - b),
+    };
+    n * (alpha / length)
+}
+
+/// A closed surface of quad faces, oriented outwards, with what the side test needs:
+/// the face across each edge and the faces round each node.
+#[derive(Debug, Clone)]
+pub struct Surface {
+    /// Quads [node indices], oriented outwards.
+    pub faces: Vec<[u32; 4]>,
+    /// The face across edge k (node k → node k+1) of each face and that edge's index
+    /// in it.
+    across: Vec<[(u32, u8); 4]>,
+    /// Faces round each node, with the node's corner in them: `fan[fan_start[i]..fan_start[i + 1]]`.
+    fan_start: Vec<u32>,
+    fan: Vec<(u32, u8)>,
+}
+
+impl Surface {
+    /// The surface of `faces` (each oriented outwards) on `node_count` nodes; every
+    /// edge must be shared by exactly two faces, running opposite ways.
+    pub fn new(faces: Vec<[u32; 4]>, node_count: usize) -> Result<Self, ModelError> {
+        let mut edges: Vec<(u32, u32, u32, u8)> = Vec::with_capacity(4 * faces.len());
+        for (f, q) in faces.iter().enumerate() {
+            for k in 0..4 {
+                edges.push((q[k], q[(k + 1) % 4], f as u32, k as u8));
+            }
+        }
+        edges.sort_unstable();
+        let mut across = vec![[(u32::MAX, 0u8); 4]; faces.len()];
+        for &(a, b, f, k) in &edges {
+            let twin = edges.binary_search_by(|e| (e.0, e.1).cmp(&(b, a))).ok().map(|i| edges[i]);
+            let same = edges.partition_point(|e| (e.0, e.1) < (a, b));
+            let repeated = edges.get(same + 1).is_some_and(|e| (e.0, e.1) == (a, b));
+            match twin {
+                Some((_, _, g, j)) if !repeated => across[f as usize][k as usize] = (g, j),
+                _ => {
+                    return Err(ModelError(format!(
+                        "ball surface edge {a}→{b} of face {f} is not shared with exactly one face running {b}→{a}: the outer surface must be closed and oriented"
+                    )))
+                }
+            }
+        }
+        let mut fan_start = vec![0u32; node_count + 1];
+        for q in &faces {
+            for &i in q {
+                fan_start[i as usize + 1] += 1;
+            }
+        }
+        for i in 0..node_count {
+            fan_start[i + 1] += fan_start[i];
+        }
+        let mut fill = fan_start.clone();
+        let mut fan = vec![(0u32, 0u8); 4 * faces.len()];
+        for (f, q) in faces.iter().enumerate() {
+            for (j, &i) in q.iter().enumerate() {
+                fan[fill[i as usize] as usize] = (f as u32, j as u8);
+                fill[i as usize] += 1;
+            }
+        }
+        Ok(Self { faces, across, fan_start, fan })
+    }
+
+    fn quad(&self, x: &[Vec3], f: usize) -> ([Vec3; 4], Vec3) {
+        let q = self.faces[f].map(|i| x[i as usize]);
+        (q, (q[0] + q[1] + q[2] + q[3]) * 0.25)
+    }
+
+    /// Angle-weighted pseudo-normal (not unit) at the closest point `at` of face `f`
+    /// at positions `x` [m]: the outward direction whose sign against the vector from
+    /// the closest point tells inside from outside.
+    pub fn pseudo_normal(&self, x: &[Vec3], f: usize, at: &Closest) -> Vec3 {
+        let (q, c) = self.quad(x, f);
+        let k = at.triangle;
+        let (next, prev) = ((k + 1) % 4, (k + 3) % 4);
+        let unit = |q: [Vec3; 4], c: Vec3, k: usize| triangle_normal(q, c, k).try_normalize(0.0).unwrap_or_else(Vec3::zeros);
+        match at.triangle_weights.map(|w| w == 0.0) {
+            // the centroid: the face's four triangles
+            [false, true, true] => (0..4).map(|j| weighted(q, c, j, None)).sum(),
+            // node k or node k+1: every triangle round it
+            [true, false, true] => self.node_normal(x, self.faces[f][k]),
+            [true, true, false] => self.node_normal(x, self.faces[f][next]),
+            // the quad's edge k, shared with the face across it
+            [true, false, false] => {
+                let (g, j) = self.across[f][k];
+                let (qg, cg) = self.quad(x, g as usize);
+                unit(q, c, k) + unit(qg, cg, j as usize)
+            }
+            // an edge from the centroid: to node k+1 (triangles k, k+1) or node k (k−1, k)
+            [false, true, false] => unit(q, c, k) + unit(q, c, next),
+            [false, false, true] => unit(q, c, k) + unit(q, c, prev),
+            _ => at.normal,
+        }
+    }
+
+    fn node_normal(&self, x: &[Vec3], node: u32) -> Vec3 {
+        let (start, end) = (self.fan_start[node as usize] as usize, self.fan_start[node as usize + 1] as usize);
+        self.fan[start..end]
+            .iter()
+            .map(|&(g, j)| {
+                let (q, c) = self.quad(x, g as usize);
+                let j = j as usize;
+                weighted(q, c, j, Some(j)) + weighted(q, c, (j + 3) % 4, Some(j))
+            })
+            .sum()
+    }
+
+    /// Distance [m] from `p` to its closest point `at` on face `f`, and the unit
+    /// direction from that point to `p` (the triangle's normal where they meet).
+    pub fn unsigned(&self, x: &[Vec3], p: Vec3, f: usize, at: &Closest) -> (f64, Vec3) {
+        let cp: Vec3 = (0..4).map(|k| x[self.faces[f][k] as usize] * at.weights[k]).sum();
+        let d = p - cp;
+        let distance = d.norm();
+        (distance, if distance > 0.0 { d / distance } else { at.normal })
+    }
+
+    /// Signed distance [m] (negative inside) from `p` to the surface through its
+    /// closest point `at` on face `f`, and the unit outward direction that is its
+    /// gradient.
+    pub fn signed(&self, x: &[Vec3], p: Vec3, f: usize, at: &Closest) -> (f64, Vec3) {
+        let (distance, direction) = self.unsigned(x, p, f, at);
+        if distance > 0.0 && direction.dot(&self.pseudo_normal(x, f, at)) < 0.0 {
+            (-distance, -direction)
+        } else {
+            (distance, direction)
+        }
+    }
+}
+
+#[cfg(test)]
+pub(crate) mod tests {
+    use super::*;
+
+    /// The closest point of a face as a scan of all four triangles' distances finds it.
+    pub(crate) fn closest_on_face_by_scan(p: Vec3, q: [Vec3; 4]) -> Closest {
+        let c = (q[0] + q[1] + q[2] + q[3]) * 0.25;
+        let mut best = Closest { distance: f64::INFINITY, normal: Vec3::z(), weights: [0.25; 4], triangle: 0, triangle_weights: [1.0, 0.0, 0.0] };
+        for k in 0..4 {
+            let (a, b) = (q[k], q[(k + 1) % 4]);
+            let w = point_triangle(p, c, a, b);
+            let d = (p - (c * w[0] + a * w[1] + b * w[2])).norm();
+            if d < best.distance {
+                let mut weights = [0.25 * w[0]; 4];
+                weights[k] += w[1];
+                weights[(k + 1) % 4] += w[2];
+                best = Closest { distance: d, normal: (a - c).cross(&(b - c)).normalize(), weights, triangle: k, triangle_weights: w };
+            }
+        }
+        best
+    }
+
+    #[test]
+    fn face_distance_from_squares_matches_the_scan_of_roots_bit_for_bit() {
+        // a warped quad, and points off its faces, edges, corners and on the
+        // diagonals shared by two triangles (where the distances tie)
+        let q = [Vec3::new(0.0, 0.0, 0.0), Vec3::new(1e-2, 0.0, 1e-3), Vec3::new(1.1e-2, 0.9e-2, 0.0), Vec3::new(-1e-3, 1e-2, -1e-3)];
+        let c = (q[0] + q[1] + q[2] + q[3]) * 0.25;
+        let mut seed = 0x2545_f491_4f6c_dd1d_u64;
+        let mut unit = || {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            (seed >> 11) as f64 / (1u64 << 53) as f64
+        };
+        for i in 0..20_000 {
+            let p = if i % 2 == 0 {
+                Vec3::new(unit() * 1.6e-2 - 3e-3, unit() * 1.6e-2 - 3e-3, unit() * 8e-3 - 4e-3)
+            } else {
+                let k = i / 2 % 4;
+                c + (q[k] - c) * unit() + Vec3::z() * (unit() * 4e-3 - 2e-3)
+            };
+            let fast = closest_on_face(p, q, c);
+            let scan = closest_on_face_by_scan(p, q);
+            assert_eq!(fast.distance.to_bits(), scan.distance.to_bits(), "distance at {p:?}");
+            assert_eq!(fast, scan, "closest point at {p:?}");
+        }
+    }
+
+    /// A cube of side 2 about the origin, each side a 2×2 grid of quads, pushed in
+    /// or out at the middle of each side by `dent` [m] so its faces fold.
+    fn cube(dent: f64) -> (Vec<Vec3>, Vec<[u32; 4]>) {
+        let mut x = Vec::new();
+        let mut index = std::collections::HashMap::new();
+        let mut id = |p: [i32; 3], x: &mut Vec<Vec3>| -> u32 {
+            *index.entry(p).or_insert_with(|| {
+                let mut v = Vec3::new(p[0] as f64, p[1] as f64, p[2] as f64);
+                if p.iter().filter(|&&c| c == 0).count() == 2 {
+                    v *= 1.0 - dent;
+                }
+                x.push(v);
+                (x.len() - 1) as u32
+            })
+        };
+        let mut faces = Vec::new();
+        for axis in 0..3 {
+            for sign in [-1, 1] {
+                let (u, v) = ((axis + 1) % 3, (axis + 2) % 3);
+                for a in -1..1 {
+                    for b in -1..1 {
+                        let corner = |du: i32, dv: i32| {
+                            let mut p = [0; 3];
+                            p[axis] = sign;
+                            p[u] = a + du;
+                            p[v] = b + dv;
+                            p
+                        };
+                        let mut q = [corner(0, 0), corner(1, 0), corner(1, 1), corner(0, 1)].map(|p| id(p, &mut x));
+                        if sign < 0 {
+                            q = [q[0], q[3], q[2], q[1]];
+                        }
+                        faces.push(q);
+                    }
+                }
+            }
+        }
+        (x, faces)
+    }
+
+    /// Signed distance by the closest of every face.
+    fn signed_by_all(s: &Surface, x: &[Vec3], p: Vec3) -> f64 {
+        let mut best: Option<(Closest, usize)> = None;
+        for f in 0..s.faces.len() {
+            let (q, c) = s.quad(x, f);
+            let at = closest_on_face(p, q, c);
+            if best.map_or(true, |(b, _)| at.distance < b.distance) {
+                best = Some((at, f));
+            }
+        }
+        let (at, f) = best.unwrap();
+        s.signed(x, p, f, &at).0
+    }
+
+    /// Inside a body bounded by convex pieces: by the point's count of faces crossed
+    /// on a ray (odd: inside), a test that knows nothing of normals.
+    fn inside_by_ray(s: &Surface, x: &[Vec3], p: Vec3) -> bool {
+        let dir = Vec3::new(0.5377, 0.3119, 0.7832).normalize();
+        let mut crossings = 0;
+        for f in 0..s.faces.len() {
+            let (q, c) = s.quad(x, f);
+            for k in 0..4 {
+                let (a, b) = (q[k], q[(k + 1) % 4]);
+                // Möller–Trumbore
+                let (e1, e2) = (a - c, b - c);
+                let h = dir.cross(&e2);
+                let det = e1.dot(&h);
+                if det.abs() < 1e-14 {
+                    continue;
+                }
+                let sv = p - c;
+                let u = sv.dot(&h) / det;
+                let qv = sv.cross(&e1);
+                let v = dir.dot(&qv) / det;
+                let t = e2.dot(&qv) / det;
+                if u >= 0.0 && v >= 0.0 && u + v <= 1.0 && t > 0.0 {
+                    crossings += 1;
+                }
+            }
+        }
+        crossings % 2 == 1
+    }
+
+    #[test]
+    fn an_open_or_misoriented_surface_is_refused() {
+        let (x, mut faces) = cube(0.0);
+        assert!(Surface::new(faces.clone(), x.len()).is_ok());
+        let f = faces[0];
+        faces[0] = [f[0], f[3], f[2], f[1]];
+        let e = Surface::new(faces.clone(), x.len()).unwrap_err();
+        assert!(e.0.contains("closed and oriented"), "{e}");
+        faces.remove(0);
+        assert!(Surface::new(faces, x.len()).is_err());
+    }
+
+    #[test]
+    fn the_side_of_a_point_is_right_on_sharply_folded_surfaces() {
+        // a deep pit (the middle of each side pushed 0.9 of the way in) and a
+        // spike (pushed out to three times the half side) fold the sides into a
+        // crease and a point whose normal cones are wider than a right angle
+        let mut seed = 0x9e37_79b9_7f4a_7c15_u64;
+        let mut unit = || {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            (seed >> 11) as f64 / (1u64 << 53) as f64
+        };
+        for dent in [0.0, 0.9, -2.0] {
+            let (x, faces) = cube(dent);
+            let s = Surface::new(faces, x.len()).unwrap();
+            let mut wrong_by_triangle = 0;
+            for _ in 0..20_000 {
+                let p = Vec3::new(unit() * 7.0 - 3.5, unit() * 7.0 - 3.5, unit() * 7.0 - 3.5);
+                let inside = inside_by_ray(&s, &x, p);
+                let d = signed_by_all(&s, &x, p);
+                assert_eq!(d < 0.0, inside, "dent {dent}, point {p:?}, signed distance {d}");
+                // the closest triangle's own normal, for comparison
+                let mut best: Option<(Closest, usize)> = None;
+                for f in 0..s.faces.len() {
+                    let (q, c) = s.quad(&x, f);
+                    let at = closest_on_face(p, q, c);
+                    if best.map_or(true, |(b, _)| at.distance < b.distance) {
+                        best = Some((at, f));
+                    }
+                }
+                let (at, f) = best.unwrap();
+                let cp: Vec3 = (0..4).map(|k| x[s.faces[f][k] as usize] * at.weights[k]).sum();
+                if ((p - cp).dot(&at.normal) < 0.0) != inside {
+                    wrong_by_triangle += 1;
+                }
+            }
+            // the folded cubes are where the triangle's normal goes wrong
+            assert!(dent == 0.0 || wrong_by_triangle > 0, "dent {dent}: the triangle test never failed");
+        }
+    }
+
+    #[test]
+    fn the_signed_distance_is_continuous_across_edges_and_corners() {
+        // points along lines that pass close by the folded cube's edges and
+        // corners, inside and out: the signed distance changes no faster than the
+        // point moves (it is 1-Lipschitz)
+        let (x, faces) = cube(0.9);
+        let s = Surface::new(faces, x.len()).unwrap();
+        let mut seed = 0x2545_f491_4f6c_dd1d_u64;
+        let mut unit = || {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            (seed >> 11) as f64 / (1u64 << 53) as f64
+        };
+        for _ in 0..200 {
+            let a = Vec3::new(unit() * 3.0 - 1.5, unit() * 3.0 - 1.5, unit() * 3.0 - 1.5);
+            let b = Vec3::new(unit() * 3.0 - 1.5, unit() * 3.0 - 1.5, unit() * 3.0 - 1.5);
+            let steps = 400;
+            let h = (b - a).norm() / steps as f64;
+            let mut last = signed_by_all(&s, &x, a);
+            for i in 1..=steps {
+                let d = signed_by_all(&s, &x, a + (b - a) * (i as f64 / steps as f64));
+                assert!((d - last).abs() <= h * (1.0 + 1e-9) + 1e-12, "jump {} over a step of {h}", d - last);
+                last = d;
+            }
+        }
+    }
+}
