@@ -1,4 +1,5 @@
-"""A run's identity in a study covers the model revision: recalibrated presets give new hashes."""
+"""A run's identity in a study covers the model revision: recalibrated presets or a
+rebuilt core give new hashes."""
 
 import pytest
 
@@ -20,3 +21,13 @@ def test_recalibrated_preset_changes_the_run_hash(monkeypatch):
     assert after_norm == before_norm and after != before
     # and the revision is stable while nothing changes
     assert spec_check_with(tennis)(spec)[1] == after
+
+
+def test_a_rebuilt_core_changes_the_revision(monkeypatch, tmp_path):
+    import tennis.revision as revision
+
+    rev = model_revision()
+    other = tmp_path / "_core.so"
+    other.write_bytes(b"another build of the solver")
+    monkeypatch.setattr(tennis._core, "__file__", str(other))
+    assert model_revision() != rev
