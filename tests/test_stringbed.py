@@ -26,6 +26,38 @@ def test_woven_mesh_alternates_over_and_under_and_keeps_elements_long():
     assert np.isclose(z.max(), r) and np.isclose(z.min(), -r)
 
 
+def test_given_hole_positions_place_the_strings_and_settle():
+    """Spacing from given positions: mains closer at the centre than at the sides (a
+    "dense centre" pattern), crosses uniform; the strings lie where they were put and
+    settle to the target tension."""
+    from tennis.mesh.stringbed import uniform_positions
+
+    u = uniform_positions(16, StringBedSpec().width)
+    main_x = tuple(float(x) for x in np.sign(u) * np.abs(u) ** 1.2 / np.abs(u).max() ** 0.2)
+    spec = StringBedSpec(main_x=main_x)
+    m = stringbed_mesh(spec)
+    mains = [i for i, f in enumerate(m.string_family) if f == "main"]
+    assert np.allclose(m.string_position[mains], main_x)
+    first = m.cable_nodes[m.cable_string == mains[0], 0][0]
+    assert m.node_x[first, 0] == pytest.approx(main_x[0])
+    bed = build_stringbed(spec, use_cache=False)
+    assert bed.tension_error <= TENSION_TOLERANCE
+    # and through a racket shot's spec
+    shot = tennis.spec_from_dict({"kind": "racket", "speed": 20.0, "main_x": list(main_x)})
+    assert shot.main_x == main_x
+
+
+@pytest.mark.parametrize("field, value, words", [
+    ("main_x", (0.0,) * 3, "has 3 positions: pattern 16x19 needs 16"),
+    ("main_x", tuple(np.linspace(0.1, -0.1, 16)), "ascending positions inside"),
+    ("cross_y", tuple(np.linspace(-0.2, 0.2, 19)), "inside (-0.1655, 0.1655) m"),
+])
+def test_bad_hole_positions_are_refused_by_name(field, value, words):
+    with pytest.raises(tennis.SpecError, match=rf"stringbed\.{field}") as e:
+        StringBedSpec(**{field: value})
+    assert words in str(e.value)
+
+
 @pytest.mark.parametrize("tension", [150.0, 289.0])
 def test_settled_tensions_are_within_two_percent(tension):
     bed = build_stringbed(StringBedSpec(tension=tension), use_cache=False)
