@@ -181,6 +181,23 @@ def test_the_face_contact_puts_no_energy_in_on_the_fine_ball():
     assert fine["energy_error"] < 0.01
 
 
+def test_the_fine_ball_is_not_held_by_a_string_behind_its_felt():
+    """On the soft 150 N bed with 400 rad/s of backspin a felt node of the fine ball
+    ended behind a string, where its capsule contact pushed it out of the ball and so
+    held the ball on the string for 6 ms after it left: 17.1 m/s and 50 rad/s of
+    backspin against the default ball's 20.8 m/s and 149 rad/s of topspin. Such a
+    contact is dropped; the fine ball then rebounds within 3 % of the default one,
+    with topspin."""
+    shot = {"kind": "racket", "mount": "stringbed", "speed": 29.9, "angle": 37.7, "spin": -400.0,
+            "at": [0.055, 0.0]}
+    fine = tennis.run(tennis.spec_from_dict({**shot, "ball": {"mesh": "fine"}})).summary
+    default = tennis.run(tennis.spec_from_dict(shot)).summary
+    print("fine / default ball:", {k: (round(fine[k], 3), round(default[k], 3))
+                                   for k in ("rebound_speed", "rebound_angle_deg", "rebound_spin", "contact_time_ms")})
+    assert fine["rebound_speed"] == pytest.approx(default["rebound_speed"], rel=0.03)
+    assert fine["rebound_spin"] > 0.5 * default["rebound_spin"] > 0.0
+
+
 def test_a_run_whose_contact_puts_in_energy_warns(monkeypatch):
     import tennis.run_racket as rr
 

@@ -400,6 +400,10 @@ fn continued_gap(distance: f64, direction: Vec3, r: f64, depth_limit: f64, last_
     (gap < 0.0 && gap >= -depth_limit).then_some((gap, direction * side))
 }
 
+/// Largest outward part [-] of a capsule contact's push on a ball node (the unit
+/// normal against the node's direction from the ball's centre) that pass 1 keeps.
+const BEHIND_STRING: f64 = 0.5;
+
 /// Ball–string contact forces [N] into `force` at positions `x` [m], with the
 /// displacement of the last step `dx` [m] for friction.
 pub fn ball_string_forces(
@@ -467,6 +471,15 @@ pub fn ball_string_forces(
         if old.is_some_and(|o| n.dot(&o.normal) < 0.0) {
             n = -n;
             gap = -dist - r;
+        }
+        // a node pushed out of the ball (the push's outward part over half) lies
+        // behind the string: the felt gets there only when the string has slipped
+        // into it between nodes, and a contact there only hooks the ball on the
+        // string (the fine ball at 30 m/s, 37.7 deg, B 400 on the 150 N bed was
+        // held by one for 6 ms after it left, its rebound 17.1 m/s against 20.8);
+        // dropping it stores no energy
+        if n.dot(&outward) > BEHIND_STRING {
+            continue;
         }
         let string = cables.cable_string[e] as usize;
         let k = bs.penalty_mass(string, node_mass[i]) / dt2;
