@@ -217,6 +217,16 @@ impl Surface {
 pub(crate) mod tests {
     use super::*;
 
+    /// Uniform numbers in [0, 1) from a xorshift generator seeded with `seed`.
+    fn uniform(mut seed: u64) -> impl FnMut() -> f64 {
+        move || {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            (seed >> 11) as f64 / (1u64 << 53) as f64
+        }
+    }
+
     /// The closest point of a face as a scan of all four triangles' distances finds it.
     pub(crate) fn closest_on_face_by_scan(p: Vec3, q: [Vec3; 4]) -> Closest {
         let c = (q[0] + q[1] + q[2] + q[3]) * 0.25;
@@ -241,13 +251,7 @@ pub(crate) mod tests {
         // diagonals shared by two triangles (where the distances tie)
         let q = [Vec3::new(0.0, 0.0, 0.0), Vec3::new(1e-2, 0.0, 1e-3), Vec3::new(1.1e-2, 0.9e-2, 0.0), Vec3::new(-1e-3, 1e-2, -1e-3)];
         let c = (q[0] + q[1] + q[2] + q[3]) * 0.25;
-        let mut seed = 0x2545_f491_4f6c_dd1d_u64;
-        let mut unit = || {
-            seed ^= seed << 13;
-            seed ^= seed >> 7;
-            seed ^= seed << 17;
-            (seed >> 11) as f64 / (1u64 << 53) as f64
-        };
+        let mut unit = uniform(0x2545_f491_4f6c_dd1d_u64);
         for i in 0..20_000 {
             let p = if i % 2 == 0 {
                 Vec3::new(unit() * 1.6e-2 - 3e-3, unit() * 1.6e-2 - 3e-3, unit() * 8e-3 - 4e-3)
@@ -362,13 +366,7 @@ pub(crate) mod tests {
         // a deep pit (the middle of each side pushed 0.9 of the way in) and a
         // spike (pushed out to three times the half side) fold the sides into a
         // crease and a point whose normal cones are wider than a right angle
-        let mut seed = 0x9e37_79b9_7f4a_7c15_u64;
-        let mut unit = || {
-            seed ^= seed << 13;
-            seed ^= seed >> 7;
-            seed ^= seed << 17;
-            (seed >> 11) as f64 / (1u64 << 53) as f64
-        };
+        let mut unit = uniform(0x9e37_79b9_7f4a_7c15_u64);
         for dent in [0.0, 0.9, -2.0] {
             let (x, faces) = cube(dent);
             let s = Surface::new(faces, x.len()).unwrap();
@@ -405,13 +403,7 @@ pub(crate) mod tests {
         // point moves (it is 1-Lipschitz)
         let (x, faces) = cube(0.9);
         let s = Surface::new(faces, x.len()).unwrap();
-        let mut seed = 0x2545_f491_4f6c_dd1d_u64;
-        let mut unit = || {
-            seed ^= seed << 13;
-            seed ^= seed >> 7;
-            seed ^= seed << 17;
-            (seed >> 11) as f64 / (1u64 << 53) as f64
-        };
+        let mut unit = uniform(0x2545_f491_4f6c_dd1d_u64);
         for _ in 0..200 {
             let a = Vec3::new(unit() * 3.0 - 1.5, unit() * 3.0 - 1.5, unit() * 3.0 - 1.5);
             let b = Vec3::new(unit() * 3.0 - 1.5, unit() * 3.0 - 1.5, unit() * 3.0 - 1.5);
