@@ -128,7 +128,7 @@ def run_tail(spec: RacketShot, bed: StringBed, frame: FrameBuild, h: dict, n_bal
 
 
 #: net work the contact forces did on the bodies, as a fraction of the initial energy, above
-#: which a run warns (default ball 0.8 %, fine ball 9 % at 30 m/s, 40 deg on the clamped bed)
+#: which a run warns (default ball 0.6 %, fine ball 2.8 % at 30 m/s, 40 deg on the clamped bed)
 CONTACT_WORK_WARNING = 0.05
 
 #: mounts whose racket may start moving (a clamped handle holds the rigid body)

@@ -24,8 +24,6 @@ def test_recalibrated_preset_changes_the_run_hash(monkeypatch):
 
 
 def test_a_rebuilt_core_changes_the_revision(monkeypatch, tmp_path):
-    import tennis.revision as revision
-
     rev = model_revision()
     other = tmp_path / "_core.so"
     other.write_bytes(b"another build of the solver")

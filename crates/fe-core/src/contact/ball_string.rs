@@ -108,9 +108,7 @@ impl BallStringContact {
             depth_limit: 4e-3,
         })
     }
-}
 
-impl BallStringContact {
     /// The mass [kg] whose m/Δt₀² is the penalty stiffness of a contact of string
     /// `string` with a ball node of mass `ball_mass` [kg] (see the module note).
     #[inline]
@@ -360,7 +358,7 @@ fn closest_faces(
 /// itself where it wraps round a string, and there no test of the surface alone
 /// tells a side that stays put: a point at 1.7 mm from a face was seen to change
 /// sides between two steps. So a contact takes its side from its own history (see
-/// `continued_gap`), and a new contact opens only from outside (`Surface::signed`), at
+/// `continued_gap`), and a new contact opens only from outside (`Surface::outside`), at
 /// most half a radius deep: an approach at 60 m/s closes 0.13 mm in a step of
 /// 2.2 µs, and a deeper first gap is penalty energy no work stored (contacts that
 /// opened 1–4 mm deep gave the bodies 30 % of the ball's energy at 30 m/s, 40° on a
@@ -369,7 +367,7 @@ fn pushed_gap(cables: &Cables, bs: &BallStringContact, x: &[Vec3], point: &Point
     let [a, b] = cables.cable_nodes[point.element].map(|i| i as usize);
     let p = x[a] * (1.0 - point.along) + x[b] * point.along;
     let (distance, direction) = bs.surface.unsigned(x, p, point.face, &point.closest);
-    let outside = || bs.surface.signed(x, p, point.face, &point.closest).0 >= 0.0;
+    let outside = || bs.surface.outside(x, point.face, &point.closest, distance, direction);
     continued_gap(distance, direction, cables.radius(point.element), bs.depth_limit, old.map(|o| o.gap), outside)
 }
 

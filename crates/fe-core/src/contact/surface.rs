@@ -200,15 +200,22 @@ impl Surface {
         (distance, if distance > 0.0 { d / distance } else { at.normal })
     }
 
+    /// Whether a point at `distance` [m] from its closest point `at` on face `f`, in
+    /// the unit `direction` from there (both from `unsigned`), lies outside; on the
+    /// surface counts as outside.
+    pub fn outside(&self, x: &[Vec3], f: usize, at: &Closest, distance: f64, direction: Vec3) -> bool {
+        !(distance > 0.0 && direction.dot(&self.pseudo_normal(x, f, at)) < 0.0)
+    }
+
     /// Signed distance [m] (negative inside) from `p` to the surface through its
     /// closest point `at` on face `f`, and the unit outward direction that is its
     /// gradient.
     pub fn signed(&self, x: &[Vec3], p: Vec3, f: usize, at: &Closest) -> (f64, Vec3) {
         let (distance, direction) = self.unsigned(x, p, f, at);
-        if distance > 0.0 && direction.dot(&self.pseudo_normal(x, f, at)) < 0.0 {
-            (-distance, -direction)
-        } else {
+        if self.outside(x, f, at, distance, direction) {
             (distance, direction)
+        } else {
+            (-distance, -direction)
         }
     }
 }
