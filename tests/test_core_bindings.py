@@ -73,7 +73,8 @@ def _small_ball():
     x = mesh["node_x"] + np.array([0.0, 0.0, 0.0301])
     model = _core.Model(node_x=x, hex_nodes=mesh["hex_nodes"].astype(np.uint32),
                         hex_part=np.zeros(len(mesh["hex_nodes"]), np.uint32), parts=parts,
-                        plane={"nodes": mesh["outer_nodes"].astype(np.uint32), "friction": 0.3})
+                        plane={"nodes": mesh["outer_nodes"].astype(np.uint32), "friction": 0.3,
+                               "node_area": np.full(len(mesh["outer_nodes"]), 4e-4)})
     v = np.zeros_like(x)
     v[:, 2] = -10.0
     return model, x, v

@@ -5,11 +5,11 @@ import numpy as np
 import pytest
 
 from tennis import _core
-from tennis.assemble.ball import ball_inputs
+from tennis.assemble.ball import ball_inputs, outer_node_area
 from tennis.errors import SpecError
 from tennis.itf import FORWARD_BAND, RETURN_BAND, TEST_LOAD, crossing, deformation_test, press_path
 from tennis.itf.deformation import COMPRESSION, INITIAL_LOAD, LEAD
-from tennis.presets.model import PLANE_PENALTY_SCALE
+from tennis.presets.model import PLANE_STIFFNESS
 from tennis.spec.ball import BallSpec
 
 
@@ -58,13 +58,13 @@ def test_bad_input_is_named(kwargs, message):
         deformation_test(mesh="coarse", **kwargs)
 
 
-def _press(part, x, deformations, *, tolerance=1e-5):
+def _press(part, x, deformations, *, tolerance=1e-5, stiffness=PLANE_STIFFNESS):
     model = _core.Model(**part.inputs)
     outer = part.mesh.outer_nodes
     free = float(np.ptp(x[outer][:, 2]))
     stations = np.array([[0.0, 0.0, 1.0, free - d] for d in deformations])
     _, r = model.press(node_x=x, stations=stations, nodes=outer, centre=x.mean(axis=0), friction=0.0,
-                       penalty_scale=PLANE_PENALTY_SCALE, tolerance=tolerance)
+                       node_area=outer_node_area(part.mesh), stiffness=stiffness, tolerance=tolerance)
     assert all(r["converged"])
     return free - r["extent"], 0.5 * (r["force_lower"] + r["force_upper"])
 
@@ -79,17 +79,18 @@ def _stiffer(part, factor):
 
 def test_a_stiffer_shell_takes_the_analytic_force_ratio():
     """Without gas the core's elastic problem is homogeneous in the moduli: twice every
-    modulus (Ogden, bulk; the Prony moduli, which set the hourglass control's modulus; the
-    plates' penalty follows the step, which follows the wave speed) needs twice the force
-    for the same deformation, so in the linear range the deformation under a load halves."""
+    modulus (Ogden, bulk; the Prony moduli, which set the hourglass control's modulus; and
+    the plates' penalty stiffness per area) needs twice the force for the same deformation,
+    so in the linear range the deformation under a load halves."""
     soft = ball_inputs(BallSpec(mesh="coarse", variant="punctured-core"))
     stiff = _stiffer(ball_inputs(BallSpec(mesh="coarse", variant="punctured-core")), 2.0)
     for part in (soft, stiff):
         part.inputs.pop("gas")
     d = [0.5e-3, 1.0e-3]
     d1, f1 = _press(soft, soft.mesh.node_x, d)
-    d2, f2 = _press(stiff, stiff.mesh.node_x, d)
-    assert np.allclose(d1, d, atol=0.02e-3) and np.allclose(d2, d, atol=0.02e-3)
+    d2, f2 = _press(stiff, stiff.mesh.node_x, d, stiffness=2.0 * PLANE_STIFFNESS)
+    # the plates' penetration takes 2.5 % of the gap on the bare core, the same share at twice the moduli
+    assert np.allclose(d1, d, rtol=0.03) and d2 == pytest.approx(d1, rel=1e-3)
     assert f2 / f1 == pytest.approx([2.0, 2.0], rel=0.01)
     # linear range: F proportional to d within 2 % over the first millimetre
     assert (f1[1] / d1[1]) / (f1[0] / d1[0]) == pytest.approx(1.0, abs=0.02)

@@ -92,7 +92,8 @@ impl BallFixture {
                 origin: Vec3::zeros(),
                 normal: Vec3::z(),
                 friction: self.friction,
-                penalty_scale: 0.1,
+                stiffness: crate::options::default_of("plane.stiffness"),
+                node_area: outer_node_area(&shell),
                 layer: None,
             }),
             ..Default::default()
@@ -107,6 +108,22 @@ impl BallFixture {
         input.parts[1].density = FELT_MASS / volume[1];
         (input, shell)
     }
+}
+
+/// Each outer node's share of the shell's outer surface [m²], in `outer_nodes`'
+/// order: a quarter of each outer quad (the outer faces of the outermost
+/// hexahedra) it is a corner of, as the package's builder gives it.
+pub fn outer_node_area(shell: &crate::mesh::sphere::SphereShell) -> Vec<f64> {
+    let top = shell.hex_layer.iter().copied().max().unwrap_or(0);
+    let mut per_node = vec![0.0; shell.node_x.len()];
+    for (_, nodes) in shell.hex_nodes.iter().enumerate().filter(|(e, _)| shell.hex_layer[*e] == top) {
+        let p: [Vec3; 4] = std::array::from_fn(|a| shell.node_x[nodes[4 + a] as usize]);
+        let area = 0.5 * (p[2] - p[0]).cross(&(p[3] - p[1])).norm();
+        for a in 4..8 {
+            per_node[nodes[a] as usize] += 0.25 * area;
+        }
+    }
+    shell.outer_nodes.iter().map(|&i| per_node[i as usize]).collect()
 }
 
 /// Place a relaxed (inflated) ball `x` just above the plane z = 0 and give it

@@ -93,7 +93,7 @@ pub static RANGES: &[Range] = &[
     range("foam.viscosity", 0.0, false, 1.0e3, false, "Pa s", Some(0.0), "linear viscosity"),
     range("foam.viscosity_quadratic", 0.0, false, 10.0, false, "Pa s^2", Some(0.0), "quadratic viscosity"),
     range("foam.viscous_modulus", 0.0, false, 1.0e11, false, "Pa (0: no spring)", Some(0.0), "spring of the viscous branch"),
-    range("plane.penalty_scale", 0.0, true, 0.25, false, "(dimensionless)", Some(0.1), "plane penalty stiffness as a fraction of m/dt^2"),
+    range("plane.stiffness", 0.0, true, 1e12, false, "N/m^3", Some(4.0e9), "plane penalty stiffness per unit area of the touching surface"),
     range("plane.friction", 0.0, false, 2.0, false, "(dimensionless)", None, "Coulomb friction coefficient of the plane"),
     range("string_contact.penalty_scale", 0.0, true, 0.25, false, "(dimensionless)", Some(0.25), "string-string penalty stiffness as a fraction of m/dt^2"),
     range("string_contact.friction", 0.0, false, 2.0, false, "(dimensionless)", None, "Coulomb friction coefficient where strings cross"),

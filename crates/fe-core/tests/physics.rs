@@ -196,14 +196,13 @@ fn watchdog_stops_an_unstable_run() {
     assert!(err.to_string().contains("diverged"));
 }
 
-/// The contact state every path starts from is State::start's: the penalties tied to
-/// the default `dt_scale` × the elements' stable step at the start, whatever step
+/// The contact state every path starts from is State::start's: the ball–string
+/// penalty tied to the default `dt_scale` × the elements' stable step at the start, whatever step
 /// the path then takes (the run's own set-up before,
 /// which the relaxation and the force evaluation repeated with the bare step), and
 /// neither the run nor the relaxation ties them again.
 #[test]
 fn runs_relaxations_and_evaluations_start_from_state_start() {
-    use fe_core::contact::plane::PlaneState;
     use fe_core::fixtures::StringGridFixture;
     use fe_core::solver::forces::evaluate_at;
     use fe_core::state::FrameMotion;
@@ -225,9 +224,11 @@ fn runs_relaxations_and_evaluations_start_from_state_start() {
         assert_eq!(s.ball_string.as_ref().unwrap().dt_ref, dt, "{path}: ball-string step");
         let s = State::start(&ball, ball.node_x0.clone(), vec![Vec3::zeros(); ball.node_count()], FrameMotion::REST, integration).unwrap();
         if integration.plane_contact {
-            let dt = scale * element_step(&ball, &ball.node_x0, &vec![Vec3::zeros(); ball.node_count()]);
-            let expected = PlaneState::new(ball.plane.as_ref().unwrap(), &ball.node_mass, dt);
-            assert_eq!(s.plane.as_ref().unwrap().stiffness, expected.stiffness, "{path}: plane stiffness");
+            // the plane's stiffness is per unit area, compiled with the model: no step in it
+            let plane = ball.plane.as_ref().unwrap();
+            let expected: Vec<f64> = plane.node_area.iter().map(|a| plane.stiffness_per_area * a).collect();
+            assert_eq!(plane.stiffness, expected, "{path}: plane stiffness");
+            assert_eq!(s.plane.as_ref().unwrap().history.len(), plane.nodes.len(), "{path}: plane state");
         } else {
             assert!(s.plane.is_none(), "a relaxation leaves the plane out");
         }
@@ -298,7 +299,7 @@ fn energy_growth_names_the_fastest_node() {
     let fx = BallFixture { cells: 4, ..Default::default() };
     let (model, x) = inflated(&fx);
     let mut st = launch(&model, x, Vec3::new(0.0, 0.0, -1.0), Vec3::zeros());
-    st.node_v[17] += Vec3::new(0.0, 0.0, 0.5);
+    st.node_v[17] += Vec3::new(0.0, 0.0, 2.0);
     // any growth at all trips it
     let err = run(&model, &mut st, &RunOptions { energy_growth_limit: 1e-12, ..Default::default() }).unwrap_err();
     assert_eq!(err.kind, DivergenceKind::EnergyGrowth, "{err}");

@@ -193,6 +193,7 @@ fn gas_from(g: &Bound<'_, PyDict>) -> PyResult<GasInput> {
 
 fn plane_from(p: &Bound<'_, PyDict>) -> PyResult<PlaneInput> {
     let nodes: PyReadonlyArray1<u32> = get(p, "nodes")?;
+    let area: PyReadonlyArray1<f64> = get(p, "node_area")?;
     let o: [f64; 3] = get_or(p, "origin", PlaneInput::DEFAULT_ORIGIN)?;
     let n: [f64; 3] = get_or(p, "normal", PlaneInput::DEFAULT_NORMAL)?;
     Ok(PlaneInput {
@@ -200,12 +201,12 @@ fn plane_from(p: &Bound<'_, PyDict>) -> PyResult<PlaneInput> {
         origin: Vec3::from(o),
         normal: Vec3::from(n),
         friction: get(p, "friction")?,
-        penalty_scale: get_or(p, "penalty_scale", default_of("plane.penalty_scale"))?,
+        stiffness: get_or(p, "stiffness", default_of("plane.stiffness"))?,
+        node_area: area.as_array().to_vec(),
         layer: match p.get_item("layer")? {
             Some(l) if !l.is_none() => {
                 let l = l.cast_into::<PyDict>().map_err(|_| PyValueError::new_err("key 'layer': expected a dict"))?;
-                let area: PyReadonlyArray1<f64> = get(&l, "node_area")?;
-                Some(LayerInput { stiffness: get(&l, "stiffness")?, damping: get(&l, "damping")?, node_area: area.as_array().to_vec() })
+                Some(LayerInput { stiffness: get(&l, "stiffness")?, damping: get(&l, "damping")? })
             }
             _ => None,
         },

@@ -57,9 +57,9 @@ impl Model {
     ///
     /// node_x: reference positions [m], shape (n, 3); hex_nodes: (e, 8) uint32
     /// (may be (0, 8) for strings only); hex_part: (e,) uint32; parts: list of dicts;
-    /// gas, plane: dicts or None (plane: nodes, friction [-], origin, normal, penalty_scale, and
-    /// optionally layer = dict(stiffness [N/m^3], damping [N s/m^3], node_area (s,) [m^2]), a
-    /// compliant court layer). Strings (all optional): cables = dict(cable_nodes (m, 2)
+    /// gas, plane: dicts or None (plane: nodes, node_area (s,) [m^2] each node's share of the
+    /// touching surface, friction [-], origin, normal, stiffness [N/m^3] per unit area, and
+    /// optionally layer = dict(stiffness [N/m^3], damping [N s/m^3]), a compliant court layer). Strings (all optional): cables = dict(cable_nodes (m, 2)
     /// uint32, cable_string (m,) uint32, cable_rest_length (m,) [m], strings = list of
     /// dict(name, family "main"|"cross", diameter [m], density [kg/m^3], modulus [Pa]));
     /// fixed_nodes: (k,) uint32 nodes held in place; node_load: dict(nodes (k,) uint32,
@@ -212,11 +212,12 @@ impl Model {
     /// from `node_x` [m] (n, 3), relax at each station in turn, plates normal to the
     /// station's axis and `gap` [m] apart, symmetric about `centre` [m] (3,).
     /// stations: (k, 4) rows (axis x, y, z, gap [m]); nodes: the nodes that touch the
-    /// plates; friction [-] and penalty_scale [-] of both plates; tolerance, max_steps,
+    /// plates, node_area [m^2] (len(nodes),) each one's share of the touching surface;
+    /// friction [-] and stiffness [N/m^3] per unit area of both plates; tolerance, max_steps,
     /// dt_scale as for `relax`. Returns (node_x [m] at the last station, a dict of arrays
     /// one per station: gap [m], force_lower, force_upper [N], extent [m] (the nodes'
     /// extent along the axis), steps, residual, converged).
-    #[pyo3(signature = (*, node_x, stations, nodes, centre, friction, penalty_scale, tolerance=None, max_steps=None, dt_scale=None, threads=0))]
+    #[pyo3(signature = (*, node_x, stations, nodes, node_area, centre, friction, stiffness, tolerance=None, max_steps=None, dt_scale=None, threads=0))]
     #[allow(clippy::too_many_arguments)]
     fn press<'py>(
         &self,
@@ -224,9 +225,10 @@ impl Model {
         node_x: PyReadonlyArray2<f64>,
         stations: PyReadonlyArray2<f64>,
         nodes: PyReadonlyArray1<u32>,
+        node_area: PyReadonlyArray1<f64>,
         centre: [f64; 3],
         friction: f64,
-        penalty_scale: f64,
+        stiffness: f64,
         tolerance: Option<f64>,
         max_steps: Option<usize>,
         dt_scale: Option<f64>,
@@ -234,7 +236,7 @@ impl Model {
     ) -> PyResult<(Bound<'py, numpy::PyArray2<f64>>, Bound<'py, PyDict>)> {
         let pool = thread_pool(threads)?;
         let opts = crate::press::relax_options(tolerance, max_steps, dt_scale);
-        crate::press::press_model(py, &self.inner, &pool, node_x, stations, nodes, centre, (friction, penalty_scale), opts)
+        crate::press::press_model(py, &self.inner, &pool, node_x, stations, (nodes, node_area), centre, (friction, stiffness), opts)
     }
 
     /// Settle the strings as a stringing machine tensions them, from positions `node_x`

@@ -23,7 +23,8 @@ pub(crate) fn relax_options(tolerance: Option<f64>, max_steps: Option<usize>, dt
     RelaxOptions { tolerance: tolerance.unwrap_or(d.tolerance), max_steps: max_steps.unwrap_or(d.max_steps), dt_scale: dt_scale.unwrap_or(d.dt_scale), damping: 0.0 }
 }
 
-/// The body of `Model.press` (its docstring): (friction, penalty_scale) of both plates.
+/// The body of `Model.press` (its docstring): the plates' (nodes, node_area) and
+/// (friction, stiffness per unit area).
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn press_model<'py>(
     py: Python<'py>,
@@ -31,9 +32,9 @@ pub(crate) fn press_model<'py>(
     pool: &Arc<rayon::ThreadPool>,
     node_x: PyReadonlyArray2<f64>,
     stations: PyReadonlyArray2<f64>,
-    nodes: PyReadonlyArray1<u32>,
+    (nodes, node_area): (PyReadonlyArray1<u32>, PyReadonlyArray1<f64>),
     centre: [f64; 3],
-    (friction, penalty_scale): (f64, f64),
+    (friction, stiffness): (f64, f64),
     opts: RelaxOptions,
 ) -> PyResult<(Bound<'py, numpy::PyArray2<f64>>, Bound<'py, PyDict>)> {
     let x = vec3s(&node_x, "node_x")?;
@@ -45,7 +46,7 @@ pub(crate) fn press_model<'py>(
         return Err(PyValueError::new_err(format!("stations must have shape (k, 4), got {:?}", st.shape())));
     }
     let stations: Vec<Station> = st.rows().into_iter().map(|r| Station { axis: Vec3::new(r[0], r[1], r[2]), gap: r[3] }).collect();
-    let plates = Plates { nodes: nodes.as_array().to_vec(), centre: Vec3::from(centre), friction, penalty_scale };
+    let plates = Plates { nodes: nodes.as_array().to_vec(), centre: Vec3::from(centre), friction, stiffness, node_area: node_area.as_array().to_vec() };
     let out = py.detach(|| {
         pool.install(|| {
             let mut s = State::start(model, x, vec![Vec3::zeros(); model.node_count()], FrameMotion::REST, opts.integration()).map_err(PressError::Simulation)?;

@@ -18,7 +18,7 @@ from tennis.assemble import cache
 from tennis.assemble.temperature import gas_pressure_absolute, modulus_factors
 from tennis.errors import check_threads
 from tennis.mesh.ball import BallMesh, ball_mesh
-from tennis.presets.model import PLANE_PENALTY_SCALE
+from tennis.presets.model import PLANE_STIFFNESS
 from tennis.spec.ball import BallSpec
 
 
@@ -113,11 +113,12 @@ def outer_node_area(mesh: BallMesh) -> np.ndarray:
 
 
 def plane_input(mesh: BallMesh, friction: float, layer: tuple[float, float] | None = None) -> dict:
-    """The ``plane`` argument of tennis._core.Model: the surface z = 0 under the ball's outer nodes, rigid, or
-    with ``layer`` = (stiffness [N/m^3], damping [N s/m^3]) per unit area, a compliant court layer."""
-    plane = {"nodes": mesh.outer_nodes, "friction": float(friction), "penalty_scale": PLANE_PENALTY_SCALE}
+    """The ``plane`` argument of tennis._core.Model: the surface z = 0 under the ball's outer nodes, each with
+    its share of the outer surface (the penalty is per unit area), rigid, or with ``layer`` = (stiffness [N/m^3], damping [N s/m^3]) per unit area, a compliant court layer."""
+    plane = {"nodes": mesh.outer_nodes, "node_area": outer_node_area(mesh), "friction": float(friction),
+             "stiffness": PLANE_STIFFNESS}
     if layer is not None:
-        plane["layer"] = {"stiffness": float(layer[0]), "damping": float(layer[1]), "node_area": outer_node_area(mesh)}
+        plane["layer"] = {"stiffness": float(layer[0]), "damping": float(layer[1])}
     return plane
 
 

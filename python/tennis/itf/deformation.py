@@ -33,10 +33,10 @@ import time
 import numpy as np
 
 from tennis import _core
-from tennis.assemble.ball import ball_inputs, inflate
+from tennis.assemble.ball import ball_inputs, inflate, outer_node_area
 from tennis.errors import Range, SimulationError, check_threads
 from tennis.itf.drop import GRAVITY
-from tennis.presets.model import PLANE_PENALTY_SCALE
+from tennis.presets.model import PLANE_STIFFNESS
 from tennis.spec.ball import BallSpec
 
 #: reference thesis [itf.ball_type2] [m]
@@ -128,7 +128,7 @@ def deformation_test(*, mesh: str = "default", variant: str = "pressurised-ball"
     model = _core.Model(**part.inputs)
     try:
         _, r = model.press(node_x=x, stations=stations, nodes=outer, centre=x.mean(axis=0), friction=friction,
-                           penalty_scale=PLANE_PENALTY_SCALE, tolerance=tolerance, threads=threads)
+                           node_area=outer_node_area(part.mesh), stiffness=PLANE_STIFFNESS, tolerance=tolerance, threads=threads)
     except _core.SimulationError as e:
         raise SimulationError(f"ITF deformation test of the {variant} ({mesh} mesh): {e.args[0]}") from None
     force = 0.5 * (r["force_lower"] + r["force_upper"])

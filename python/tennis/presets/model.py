@@ -1,8 +1,9 @@
 """Model constants: choices of this model rather than measurements, each with the reason
 for its value. Materials, geometry and friction are in the other preset modules.
 
-Penalty scales [-] multiply the stiffness the core derives for each contact; they and
-the contact points per string element are the core's defaults (its one table of
+The plane's penalty stiffness per unit area and the string contacts' penalty scales [-]
+(which multiply the stiffness the core derives for each contact), with the contact points
+per string element, are the core's defaults (its one table of
 defaults and ranges, crates/fe-core/src/options.rs), read here so they exist once.
 """
 
@@ -10,8 +11,8 @@ from tennis.errors import core_ranges
 
 _core_table = core_ranges()
 
-#: ball-plane contact penalty scale [-]
-PLANE_PENALTY_SCALE = _core_table["plane.penalty_scale"]["default"]
+#: ball-plane contact penalty stiffness per unit area of the ball's surface [N/m^3]
+PLANE_STIFFNESS = _core_table["plane.stiffness"]["default"]
 #: ball-string contact penalty scale [-]
 BALL_STRING_PENALTY_SCALE = _core_table["ball_string.penalty_scale"]["default"]
 #: string-string contact penalty scale [-]

@@ -18,8 +18,6 @@ pub struct LayerInput {
     pub stiffness: f64,
     /// Damping per unit area c [N s/m³] (≥ 0).
     pub damping: f64,
-    /// Each plane node's share of the contacting surface [m²], one per plane node.
-    pub node_area: Vec<f64>,
 }
 
 /// The compiled layer.
@@ -27,7 +25,6 @@ pub struct LayerInput {
 pub struct Layer {
     pub stiffness: f64,
     pub damping: f64,
-    pub node_area: Vec<f64>,
 }
 
 /// One node's layer force: the normal force [N] (≥ 0), the elastic energy ½k_sδ² [J],
@@ -40,27 +37,20 @@ pub struct LayerForce {
 }
 
 impl Layer {
-    /// The layer of `p` under a plane of `plane_nodes` nodes, or an error naming the bad input.
-    pub fn new(p: LayerInput, plane_nodes: usize) -> Result<Self, ModelError> {
+    /// The layer of `p`, or an error naming the bad input.
+    pub fn new(p: LayerInput) -> Result<Self, ModelError> {
         if !(p.stiffness > 0.0 && p.stiffness.is_finite()) {
             return Err(ModelError(format!("layer stiffness = {}: allowed (0, inf) N/m^3", p.stiffness)));
         }
         if !(p.damping >= 0.0 && p.damping.is_finite()) {
             return Err(ModelError(format!("layer damping = {}: allowed [0, inf) N s/m^3", p.damping)));
         }
-        if p.node_area.len() != plane_nodes {
-            return Err(ModelError(format!("layer node_area has {} entries, the plane {plane_nodes} nodes", p.node_area.len())));
-        }
-        if let Some(a) = p.node_area.iter().find(|a| !(**a >= 0.0 && a.is_finite())) {
-            return Err(ModelError(format!("layer node_area {a}: allowed [0, inf) m^2")));
-        }
-        Ok(Self { stiffness: p.stiffness, damping: p.damping, node_area: p.node_area })
+        Ok(Self { stiffness: p.stiffness, damping: p.damping })
     }
 
-    /// The force on plane node `c` at `depth` δ > 0 [m] into the layer, moving into it at
-    /// `rate` δ̇ [m/s], with the plane's penalty stiffness `penalty` [N/m].
-    pub fn force(&self, c: usize, penalty: f64, depth: f64, rate: f64) -> LayerForce {
-        let area = self.node_area[c];
+    /// The force on a plane node of area `area` [m²] at `depth` δ > 0 [m] into the layer,
+    /// moving into it at `rate` δ̇ [m/s], with the plane's penalty stiffness `penalty` [N/m].
+    pub fn force(&self, area: f64, penalty: f64, depth: f64, rate: f64) -> LayerForce {
         let k_layer = self.stiffness * area;
         let k = if k_layer > 0.0 { penalty * k_layer / (penalty + k_layer) } else { 0.0 };
         let elastic = k * depth;
@@ -74,32 +64,28 @@ mod tests {
     use super::*;
 
     fn layer(damping: f64) -> Layer {
-        Layer::new(LayerInput { stiffness: 1e8, damping, node_area: vec![1e-4] }, 1).expect("layer")
+        Layer::new(LayerInput { stiffness: 1e8, damping }).expect("layer")
     }
 
     #[test]
     fn springs_in_series_with_the_penalty_and_damps_only_pushing() {
         // k A = 1e4 N/m in series with 1e4 N/m: 5e3 N/m
-        let f = layer(0.0).force(0, 1e4, 1e-3, 0.0);
+        let f = layer(0.0).force(1e-4, 1e4, 1e-3, 0.0);
         assert!((f.normal - 5.0).abs() < 1e-12 && (f.elastic_energy - 2.5e-3).abs() < 1e-15 && f.damping == 0.0);
         // a stiff penalty leaves the layer's own spring
-        let f = layer(0.0).force(0, 1e12, 1e-3, 0.0);
+        let f = layer(0.0).force(1e-4, 1e12, 1e-3, 0.0);
         assert!((f.normal - 10.0).abs() < 1e-6);
         // moving in, the damper adds c A rate; moving out fast, the layer lets go
-        let f = layer(1e4).force(0, 1e12, 1e-3, 2.0);
+        let f = layer(1e4).force(1e-4, 1e12, 1e-3, 2.0);
         assert!((f.damping - 2.0).abs() < 1e-6 && (f.normal - 12.0).abs() < 1e-6);
-        let f = layer(1e4).force(0, 1e12, 1e-3, -20.0);
+        let f = layer(1e4).force(1e-4, 1e12, 1e-3, -20.0);
         assert!(f.normal == 0.0 && (f.damping + 10.0).abs() < 1e-6);
     }
 
     #[test]
     fn bad_inputs_are_named() {
-        let bad = |stiffness: f64, damping: f64, node_area: Vec<f64>| {
-            Layer::new(LayerInput { stiffness, damping, node_area }, 1).err().expect("refused").0
-        };
-        assert_eq!(bad(0.0, 0.0, vec![1.0]), "layer stiffness = 0: allowed (0, inf) N/m^3");
-        assert_eq!(bad(1.0, -1.0, vec![1.0]), "layer damping = -1: allowed [0, inf) N s/m^3");
-        assert_eq!(bad(1.0, 0.0, vec![]), "layer node_area has 0 entries, the plane 1 nodes");
-        assert_eq!(bad(1.0, 0.0, vec![f64::NAN]), "layer node_area NaN: allowed [0, inf) m^2");
+        let bad = |stiffness: f64, damping: f64| Layer::new(LayerInput { stiffness, damping }).err().expect("refused").0;
+        assert_eq!(bad(0.0, 0.0), "layer stiffness = 0: allowed (0, inf) N/m^3");
+        assert_eq!(bad(1.0, -1.0), "layer damping = -1: allowed [0, inf) N s/m^3");
     }
 }

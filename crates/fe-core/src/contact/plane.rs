@@ -1,12 +1,14 @@
 //! A rigid plane against a set of nodes: penalty normal force, Coulomb friction
 //! with tangential history.
 //!
-//! The penalty stiffness of node i is kᵢ = s·mᵢ/Δt₀² (s the penalty scale, Δt₀ the
-//! default run's first step at the start, `State::start`, not the step a run takes), the LS-DYNA soft-constraint choice: it ties
-//! the contact to the mass it stops, so it is stiff enough to keep penetrations
-//! small and can never make the contact the step-limiting spring (s ≤ 0.25 keeps
-//! its frequency below 1/Δt₀). An optional compliant layer (contact::layer) takes
-//! over the normal force; the friction keeps the penalty spring.
+//! The penalty stiffness of node i is kᵢ = κ·Aᵢ: κ the contact's stiffness per unit
+//! area [N/m³] and Aᵢ the node's share of the touching surface [m²], both from the
+//! builder. A pressure p presses the surface in by p/κ whatever the mesh or the
+//! step, so the contact's compliance is a property of the model, not of its
+//! discretisation (a stiffness from the nodal mass and the step, s·m/Δt², grows as
+//! the mesh is refined). The run's step stays within [`PlaneContact::stable_step`].
+//! An optional compliant layer (contact::layer) takes over the normal force; the
+//! friction keeps the penalty spring.
 
 use crate::contact::friction::coulomb;
 use crate::contact::layer::{Layer, LayerInput};
@@ -24,8 +26,11 @@ pub struct PlaneInput {
     pub normal: Vec3,
     /// Coulomb friction coefficient [-].
     pub friction: f64,
-    /// Penalty scale s [-], 0 < s ≤ 0.25.
-    pub penalty_scale: f64,
+    /// Penalty stiffness per unit area κ [N/m³] (range and default in
+    /// `options::RANGES`, "plane.stiffness").
+    pub stiffness: f64,
+    /// Each node's share of the touching surface [m²], one per node, > 0.
+    pub node_area: Vec<f64>,
     /// A compliant layer on the plane (None: rigid).
     pub layer: Option<LayerInput>,
 }
@@ -44,7 +49,12 @@ pub struct PlaneContact {
     pub origin: Vec3,
     pub normal: Vec3,
     pub friction: f64,
-    pub penalty_scale: f64,
+    /// Penalty stiffness per unit area κ [N/m³].
+    pub stiffness_per_area: f64,
+    /// Each node's share of the touching surface [m²].
+    pub node_area: Vec<f64>,
+    /// Penalty stiffness κ·Aᵢ [N/m] of each node.
+    pub stiffness: Vec<f64>,
     pub layer: Option<Layer>,
     /// Factor on the normal force of a node moving out of the plane: 1, a
     /// conservative contact; the tests set it to break the contact on purpose.
@@ -58,30 +68,44 @@ impl PlaneContact {
             return Err(ModelError(format!("plane contact names node {bad}, but there are {node_count} nodes")));
         }
         crate::options::range_of("plane.friction").check_as("friction", p.friction)?;
-        crate::options::range_of("plane.penalty_scale").check_as("contact penalty_scale", p.penalty_scale)?;
+        crate::options::range_of("plane.stiffness").check_as("contact stiffness", p.stiffness)?;
+        if p.node_area.len() != p.nodes.len() {
+            return Err(ModelError(format!("plane contact node_area has {} entries, the plane {} nodes", p.node_area.len(), p.nodes.len())));
+        }
+        if let Some(a) = p.node_area.iter().find(|a| !(**a > 0.0 && a.is_finite())) {
+            return Err(ModelError(format!("plane contact node_area {a}: allowed (0, inf) m^2")));
+        }
         let len = p.normal.norm();
         if !(len > 0.0 && len.is_finite()) {
             return Err(ModelError("plane normal must be a finite non-zero vector".into()));
         }
-        let layer = p.layer.map(|l| Layer::new(l, p.nodes.len())).transpose()?;
+        let layer = p.layer.map(Layer::new).transpose()?;
+        let stiffness = p.node_area.iter().map(|a| p.stiffness * a).collect();
         Ok(Self {
             nodes: p.nodes,
             origin: p.origin,
             normal: p.normal / len,
             friction: p.friction,
-            penalty_scale: p.penalty_scale,
+            stiffness_per_area: p.stiffness,
+            node_area: p.node_area,
+            stiffness,
             layer,
             #[cfg(test)]
             release_scale: 1.0,
         })
+    }
+
+    /// Longest step [s] the penalty springs allow on nodes of mass `node_mass` [kg]:
+    /// ½·min √(mᵢ/kᵢ), a spring frequency of at most half the step's limit 2/Δt, the
+    /// margin a spring of a quarter of m/Δt² had.
+    pub fn stable_step(&self, node_mass: &[f64]) -> f64 {
+        self.nodes.iter().zip(&self.stiffness).map(|(&i, k)| 0.5 * (node_mass[i as usize] / k).sqrt()).fold(f64::INFINITY, f64::min)
     }
 }
 
 /// Per-node contact state of a plane contact.
 #[derive(Debug, Clone, Default)]
 pub struct PlaneState {
-    /// Penalty stiffness [N/m] of each contact node.
-    pub stiffness: Vec<f64>,
     /// Tangential spring extension [m] of each contact node.
     pub history: Vec<Vec3>,
     /// Friction energy dissipated so far [J].
@@ -104,9 +128,8 @@ pub struct PlaneTotals {
 }
 
 impl PlaneState {
-    pub fn new(plane: &PlaneContact, node_mass: &[f64], dt0: f64) -> Self {
-        let stiffness = plane.nodes.iter().map(|&i| plane.penalty_scale * node_mass[i as usize] / (dt0 * dt0)).collect();
-        Self { stiffness, history: vec![Vec3::zeros(); plane.nodes.len()], dissipated: 0.0 }
+    pub fn new(plane: &PlaneContact) -> Self {
+        Self { history: vec![Vec3::zeros(); plane.nodes.len()], dissipated: 0.0 }
     }
 }
 
@@ -131,13 +154,13 @@ pub fn plane_forces(
             st.history[c] = Vec3::zeros();
             continue;
         }
-        let k = st.stiffness[c];
+        let k = plane.stiffness[c];
         let d = dx[i];
         #[allow(unused_mut)]
         let (mut fn_mag, stored) = match &plane.layer {
             None => (-k * gap, 0.5 * k * gap * gap),
             Some(layer) => {
-                let f = layer.force(c, k, -gap, -v[i].dot(&n));
+                let f = layer.force(plane.node_area[c], k, -gap, -v[i].dot(&n));
                 // the damper's work over the step is dissipated
                 st.dissipated += f.damping * -d.dot(&n);
                 (f.normal, f.elastic_energy)
@@ -168,18 +191,43 @@ pub fn plane_forces(
 mod tests {
     use super::*;
 
-    fn input(friction: f64, penalty_scale: f64) -> PlaneInput {
-        PlaneInput { nodes: vec![0], origin: Vec3::zeros(), normal: Vec3::z(), friction, penalty_scale, layer: None }
+    fn input(friction: f64, stiffness: f64, node_area: Vec<f64>) -> PlaneInput {
+        PlaneInput { nodes: vec![0], origin: Vec3::zeros(), normal: Vec3::z(), friction, stiffness, node_area, layer: None }
     }
 
     #[test]
     fn checks_read_the_ranges_table() {
-        assert!(PlaneContact::new(input(2.0, 0.25), 1).is_ok());
-        let e = PlaneContact::new(input(0.5, 0.3), 1).err().expect("penalty scale above the table's bound");
-        assert_eq!(e.0, "contact penalty_scale = 0.3: allowed (0, 0.25] (dimensionless)");
-        let e = PlaneContact::new(input(f64::NAN, 0.1), 1).err().expect("NaN friction");
+        assert!(PlaneContact::new(input(2.0, 1e12, vec![1e-5]), 1).is_ok());
+        let e = PlaneContact::new(input(0.5, 2e12, vec![1e-5]), 1).err().expect("stiffness above the table's bound");
+        assert_eq!(e.0, "contact stiffness = 2000000000000: allowed (0, 1000000000000] N/m^3");
+        let e = PlaneContact::new(input(f64::NAN, 1e9, vec![1e-5]), 1).err().expect("NaN friction");
         assert_eq!(e.0, "friction = NaN: allowed [0, 2] (dimensionless)");
-        let r = crate::options::range_of("plane.penalty_scale");
+        let e = PlaneContact::new(input(0.5, 1e9, vec![1e-5, 1e-5]), 1).err().expect("one area per node");
+        assert_eq!(e.0, "plane contact node_area has 2 entries, the plane 1 nodes");
+        let e = PlaneContact::new(input(0.5, 1e9, vec![0.0]), 1).err().expect("a node that carries no area");
+        assert_eq!(e.0, "plane contact node_area 0: allowed (0, inf) m^2");
+        let r = crate::options::range_of("plane.stiffness");
         assert!(r.contains(r.default.unwrap()));
+    }
+
+    /// A node of area A pressed by a pressure p sinks p/κ, whatever its area: the
+    /// compliance is the contact's, not the mesh's; and the step limit is half the
+    /// spring's 2/ω.
+    #[test]
+    fn penetration_under_a_pressure_does_not_depend_on_the_node_area() {
+        let kappa = crate::options::default_of("plane.stiffness");
+        let pressure = 2e5;
+        for area in [1e-6, 1e-5, 4e-5] {
+            let plane = PlaneContact::new(input(0.0, kappa, vec![area]), 1).expect("plane");
+            let mut st = PlaneState::new(&plane);
+            let depth = pressure / kappa;
+            let x = [Vec3::new(0.0, 0.0, -depth)];
+            let (mut normal, mut friction) = ([Vec3::zeros()], [Vec3::zeros()]);
+            let t = plane_forces(&plane, &mut st, &x, &[Vec3::zeros()], &[Vec3::zeros()], &mut normal, &mut friction);
+            assert!((t.normal_force / area / pressure - 1.0).abs() < 1e-12, "area {area}: {} Pa", t.normal_force / area);
+            let mass = 0.6 * area;
+            let omega = (plane.stiffness[0] / mass).sqrt();
+            assert!((plane.stable_step(&[mass]) * omega - 0.5).abs() < 1e-12);
+        }
     }
 }

@@ -210,6 +210,8 @@ struct Stepper<'m> {
     /// First step [s], the step before [s] and the time the step before took on
     /// the clock (t − t_prev, 0 before the first) [s].
     dt_first: f64,
+    /// Longest step the plane's penalty allows [s] (`PlaneContact::stable_step`).
+    plane_step: f64,
     dt_prev: f64,
     elapsed_prev: f64,
     /// Wall time [s] of each pass (`RunOutput::pass_seconds`).
@@ -248,6 +250,7 @@ impl<'m> Stepper<'m> {
             model,
             opts: *opts,
             dt_first,
+            plane_step: model.plane.as_ref().map_or(f64::INFINITY, |p| p.stable_step(&model.node_mass)),
             buffers,
             forces,
             totals,
@@ -268,14 +271,17 @@ impl<'m> Stepper<'m> {
 
     /// The next step [s]: `dt_scale` × the least stable step of the elements, at
     /// most `contact_step_ratio` of the ball–string penalty's step while the ball is
-    /// near the strings, and risen by at most `dt_growth` (`step_growth`).
+    /// near the strings, within the plane penalty's (`PlaneContact::stable_step`), and risen by at most `dt_growth` (`step_growth`).
     fn choose_step(&self, state: &State) -> f64 {
         let (opts, totals) = (&self.opts, &self.totals);
         let mut strings = opts.dt_scale * totals.dt_cable;
         if let Some(bs) = state.ball_string.as_ref().filter(|b| b.near()) {
             strings = strings.min(opts.contact_step_ratio * bs.dt_ref);
         }
-        let ball = opts.dt_scale * totals.dt_solid;
+        let mut ball = opts.dt_scale * totals.dt_solid;
+        if state.plane.is_some() {
+            ball = ball.min(self.plane_step);
+        }
         step_growth::next_step(strings.min(ball), self.dt_prev, opts.dt_growth)
     }
 

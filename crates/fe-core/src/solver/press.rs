@@ -34,8 +34,10 @@ pub struct Plates {
     pub centre: Vec3,
     /// Coulomb friction coefficient of both plates [-].
     pub friction: f64,
-    /// Penalty scale s [-] of both plates (`contact::plane`).
-    pub penalty_scale: f64,
+    /// Penalty stiffness per unit area κ [N/m³] of both plates (`contact::plane`).
+    pub stiffness: f64,
+    /// Each node's share of the touching surface [m²], one per node.
+    pub node_area: Vec<f64>,
 }
 
 /// One station of a press path: plates normal to `axis` (normalised here), `gap` [m] apart.
@@ -97,18 +99,24 @@ pub fn press(model: &Model, state: &mut State, opts: &RelaxOptions, plates: &Pla
 }
 
 fn plate(plates: &Plates, origin: Vec3, normal: Vec3, n: usize) -> Result<PlaneContact, ModelError> {
-    let input = PlaneInput { nodes: plates.nodes.clone(), origin, normal, friction: plates.friction, penalty_scale: plates.penalty_scale, layer: None };
+    let input = PlaneInput { nodes: plates.nodes.clone(), origin, normal, friction: plates.friction, stiffness: plates.stiffness, node_area: plates.node_area.clone(), layer: None };
     PlaneContact::new(input, n).map_err(|e| ModelError(format!("press plates: {}", e.0)))
 }
 
 fn press_here(model: &Model, state: &mut State, opts: &RelaxOptions, plates: &Plates, stations: &[Station]) -> Result<Vec<PressPoint>, PressError> {
     opts.validate()?;
     let n = model.node_count();
-    // the penalty stiffness is tied to the relaxation's step at the start, as a run's is to its first step
+    // the relaxation's step follows the elements only: plates too stiff for its first step are refused
     let (mut buffers, mut forces, dx) = (Buffers::new(model), Forces::new(n), vec![Vec3::zeros(); n]);
     let elastic = SolidOptions { dt: 0.0, viscoelastic: false, energies: true };
     let totals = evaluate(model, state, &mut buffers, &mut forces, &dx, elastic).map_err(|b| watchdog::inverted(model, state, b))?;
     let dt0 = opts.dt_scale * totals.dt_element;
+    let probe = plate(plates, plates.centre, Vec3::z(), n)?;
+    let plate_step = probe.stable_step(&model.node_mass);
+    if plate_step < dt0 {
+        let most = plates.stiffness * (plate_step / dt0).powi(2);
+        return Err(ModelError(format!("press plates: stiffness = {} N/m^3: allowed (0, {most:.4e}] N/m^3 on this body at the relaxation's step", plates.stiffness)).into());
+    }
     let mut out = Vec::with_capacity(stations.len());
     let mut held: Option<(Vec3, PlaneState, PlaneState)> = None;
     for s in stations {
@@ -121,7 +129,7 @@ fn press_here(model: &Model, state: &mut State, opts: &RelaxOptions, plates: &Pl
         let upper = plate(plates, plates.centre + axis * (0.5 * s.gap), -axis, n)?;
         let (mut sl, mut su) = match held.take() {
             Some((a, sl, su)) if a == axis => (sl, su),
-            _ => (PlaneState::new(&lower, &model.node_mass, dt0), PlaneState::new(&upper, &model.node_mass, dt0)),
+            _ => (PlaneState::new(&lower), PlaneState::new(&upper)),
         };
         let (mut fl, mut fu) = (0.0, 0.0);
         // rigid plates without a layer: the plane contact does not read the velocities

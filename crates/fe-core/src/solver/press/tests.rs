@@ -21,8 +21,15 @@ fn opts() -> RelaxOptions {
     RelaxOptions { tolerance: 1e-9, max_steps: 200_000, ..Default::default() }
 }
 
+/// Plates on every node of the cube, each node a quarter of a face, at a stiffness
+/// per area that the relaxation's step allows on this stiff little block.
+fn block_plates(model: &Model, friction: f64) -> Plates {
+    let side = model.node_x0[6].x - model.node_x0[0].x;
+    Plates { nodes: (0..model.node_count() as u32).collect(), centre: Vec3::zeros(), friction, stiffness: 1e9, node_area: vec![0.25 * side * side; model.node_count()] }
+}
+
 fn pressed(model: &Model, friction: f64, stations: &[Station]) -> Vec<PressPoint> {
-    let plates = Plates { nodes: (0..model.node_count() as u32).collect(), centre: Vec3::zeros(), friction, penalty_scale: 0.1 };
+    let plates = block_plates(model, friction);
     let mut state = State::start(model, model.node_x0.clone(), vec![Vec3::zeros(); model.node_count()], crate::state::FrameMotion::REST, opts().integration()).unwrap();
     press(model, &mut state, &opts(), &plates, stations).unwrap()
 }
@@ -65,20 +72,26 @@ fn plates_follow_the_station_axis_and_an_open_gap_is_free() {
 #[test]
 fn a_bad_station_is_named() {
     let model = block(0.01, SHEAR);
-    let plates = Plates { nodes: vec![0], centre: Vec3::zeros(), friction: 0.0, penalty_scale: 0.1 };
+    let plates = Plates { nodes: vec![0], centre: Vec3::zeros(), friction: 0.0, stiffness: 1e9, node_area: vec![2.5e-5] };
     let mut state = State::new(&model);
     let e = press(&model, &mut state, &opts(), &plates, &[Station { axis: Vec3::zeros(), gap: 0.01 }]).unwrap_err();
     assert_eq!(e.to_string(), "press station: axis = [0.0, 0.0, 0.0], gap = 0.01 m: allowed a finite non-zero axis and a gap > 0 m");
-    let bad = Plates { friction: 3.0, ..plates };
+    let bad = Plates { friction: 3.0, ..plates.clone() };
     let e = press(&model, &mut state, &opts(), &bad, &[Station { axis: Vec3::z(), gap: 0.01 }]).unwrap_err();
     assert_eq!(e.to_string(), "press plates: friction = 3: allowed [0, 2] (dimensionless)");
+    // a stiffness whose springs would outrun the relaxation's step is refused with the bound
+    let stiff = Plates { stiffness: 1e11, ..plates };
+    let e = press(&model, &mut state, &opts(), &stiff, &[Station { axis: Vec3::z(), gap: 0.01 }]).unwrap_err().to_string();
+    assert!(e.starts_with("press plates: stiffness = 100000000000 N/m^3: allowed (0, ") && e.ends_with("] N/m^3 on this body at the relaxation's step"), "{e}");
 }
 
 /// The inflated fixture ball squeezed by 2 mm: both plates carry the same force, and
 /// halving the load steps gives the same force (the path is quasi-static).
 #[test]
 fn the_fixture_ball_is_pressed_in_equilibrium_independent_of_the_steps() {
-    let model = BallFixture { cells: 4, ..Default::default() }.model();
+    let fixture = BallFixture { cells: 4, ..Default::default() };
+    let (input, shell) = fixture.input();
+    let model = Model::new(input).expect("fixture ball compiles");
     let mut state = State::new(&model);
     crate::solver::relax(&model, &mut state, &RelaxOptions::default()).unwrap();
     let inflated = state.node_x.clone();
@@ -86,7 +99,7 @@ fn the_fixture_ball_is_pressed_in_equilibrium_independent_of_the_steps() {
     let diameter = z(&inflated);
     let centre = inflated.iter().sum::<Vec3>() / inflated.len() as f64;
     let run = |steps: usize| {
-        let plates = Plates { nodes: (0..model.node_count() as u32).collect(), centre, friction: 0.3, penalty_scale: 0.1 };
+        let plates = Plates { nodes: shell.outer_nodes.clone(), centre, friction: 0.3, stiffness: crate::options::default_of("plane.stiffness"), node_area: crate::fixtures::outer_node_area(&shell) };
         let stations: Vec<Station> = (1..=steps).map(|k| Station { axis: Vec3::z(), gap: diameter - 0.002 * k as f64 / steps as f64 }).collect();
         let mut s = State::start(&model, inflated.clone(), vec![Vec3::zeros(); model.node_count()], crate::state::FrameMotion::REST, RelaxOptions::default().integration()).unwrap();
         *press(&model, &mut s, &RelaxOptions::default(), &plates, &stations).unwrap().last().unwrap()
