@@ -44,14 +44,14 @@ fn bench_string_passes(c: &mut Criterion) {
     g.bench_function("ball_string_pass", |b| {
         b.iter(|| {
             let s = st.ball_string.as_mut().expect("ball-string state");
-            ball_string_forces(cables, bs, &model.node_mass, s, &st.node_x, &dx, &mut forces.ball_string).active
+            ball_string_forces(cables, bs, s, &st.node_x, &dx, &mut forces.ball_string).active
         })
     });
     g.bench_function("ball_string_pass_with_broad_phase", |b| {
         b.iter(|| {
             let s = st.ball_string.as_mut().expect("ball-string state");
             s.verlet.x_built.clear();
-            ball_string_forces(cables, bs, &model.node_mass, s, &st.node_x, &dx, &mut forces.ball_string).active
+            ball_string_forces(cables, bs, s, &st.node_x, &dx, &mut forces.ball_string).active
         })
     });
     g.finish();

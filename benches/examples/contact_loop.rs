@@ -46,7 +46,7 @@ fn iterate(model: &Model, st: &mut State, dx: &[Vec3], force: &mut [Vec3], itera
     for _ in 0..iterations {
         if which != "string" {
             let s = st.ball_string.as_mut().expect("ball-string state");
-            active = ball_string_forces(cables, bs, &model.node_mass, s, &st.node_x, dx, force).active;
+            active = ball_string_forces(cables, bs, s, &st.node_x, dx, force).active;
         }
         if which != "ball" {
             let s = st.string_contact.as_mut().expect("string contact state");

@@ -248,7 +248,7 @@ impl StringGridFixture {
             ball_nodes: outer_nodes,
             ball_faces: outer_faces,
             friction: self.ball_string_friction,
-            penalty_scale: 0.1,
+            stiffness: crate::options::default_of("ball_string.stiffness"),
             points_per_element: 4,
         });
         (Model::new(input).expect("fixture string grid compiles"), x)

@@ -97,7 +97,7 @@ pub static RANGES: &[Range] = &[
     range("plane.friction", 0.0, false, 2.0, false, "(dimensionless)", None, "Coulomb friction coefficient of the plane"),
     range("string_contact.penalty_scale", 0.0, true, 0.25, false, "(dimensionless)", Some(0.25), "string-string penalty stiffness as a fraction of m/dt^2"),
     range("string_contact.friction", 0.0, false, 2.0, false, "(dimensionless)", None, "Coulomb friction coefficient where strings cross"),
-    range("ball_string.penalty_scale", 0.0, true, 0.25, false, "(dimensionless)", Some(0.1), "ball-string penalty stiffness as a fraction of m/dt^2"),
+    range("ball_string.stiffness", 0.0, true, 1e10, false, "N/m^2", Some(3.0e7), "ball-string penalty stiffness per unit length of string"),
     range("ball_string.friction", 0.0, false, 2.0, false, "(dimensionless)", None, "Coulomb friction coefficient ball-string"),
     range("ball_string.points_per_element", 1.0, false, 8.0, false, "(points per cable element)", Some(4.0), "contact points per cable element in the ball-string search (1: the nodes only)"),
     range("frame.grip_torque", 0.0, false, 1e3, false, "N m", Some(0.0), "largest resistive torque of the wrist about any axis (0: none)"),

@@ -10,9 +10,7 @@ use crate::frame::FrameState;
 use crate::material::PRONY_MAX_TERMS;
 use crate::model::Model;
 use crate::options::Integration;
-use crate::solver::forces::{evaluate, Buffers, Forces};
 use crate::solver::watchdog;
-use crate::element::solid::SolidOptions;
 use crate::error::SimulationError;
 use crate::{Mat3, Vec3};
 
@@ -150,14 +148,9 @@ impl State {
     /// The state a run or a relaxation starts from: positions `node_x` [m] (a
     /// prestressed shape, e.g. an inflated ball; fully relaxed: Prony stresses zero,
     /// strain history taken from `node_x`) and velocities `node_v` [m/s], one per
-    /// node; held nodes at rest, the frame's nodes placed by `frame`. The ball–string
-    /// penalty is tied to the default run's first step, the default `dt_scale`
-    /// × the elements' stable step here, found by one evaluation of the passes
-    /// without contact (only where that contact exists): not to the step the run
-    /// takes, so a shorter step (a smaller `dt_scale`) leaves the contact's
-    /// compliance as it is, and the step near the strings stays within the
-    /// penalty's (`RunOptions::contact_step_ratio`). The plane's stiffness is per
-    /// unit area (`contact::plane`) and needs no step.
+    /// node; held nodes at rest, the frame's nodes placed by `frame`. The contacts'
+    /// stiffnesses are per unit area (plane) and per unit length of string
+    /// (ball–string), compiled with the model: no step enters them.
     /// A relaxation's state has no plane contact (`Integration::plane_contact`).
     pub fn start(model: &Model, node_x: Vec<Vec3>, node_v: Vec<Vec3>, frame: FrameMotion, integration: Integration) -> Result<Self, SimulationError> {
         let mut s = Self {
@@ -193,14 +186,7 @@ impl State {
         if plane.is_some() || model.ball_string.is_some() {
             watchdog::check_finite(model, &s, |_| Vec3::zeros())?;
         }
-        if let Some(bs) = &model.ball_string {
-            let n = model.node_count();
-            let (mut buffers, mut forces, dx) = (Buffers::new(model), Forces::new(n), vec![Vec3::zeros(); n]);
-            let opts = SolidOptions { dt: 0.0, viscoelastic: integration.viscoelastic, energies: true };
-            let totals = evaluate(model, &mut s, &mut buffers, &mut forces, &dx, opts).map_err(|b| watchdog::inverted(model, &s, b))?;
-            let contact_step = crate::options::default_of("run.dt_scale") * totals.dt_element;
-            s.ball_string = Some(BallStringState::new(bs, contact_step));
-        }
+        s.ball_string = model.ball_string.as_ref().map(BallStringState::new);
         s.plane = plane.map(PlaneState::new);
         Ok(s)
     }

@@ -197,10 +197,9 @@ fn watchdog_stops_an_unstable_run() {
 }
 
 /// The contact state every path starts from is State::start's: the ball–string
-/// penalty tied to the default `dt_scale` × the elements' stable step at the start, whatever step
-/// the path then takes (the run's own set-up before,
-/// which the relaxation and the force evaluation repeated with the bare step), and
-/// neither the run nor the relaxation ties them again.
+/// penalty's step from its stiffness per length, the plane's stiffness per area,
+/// both compiled with the model and the same whatever the path or the step; and
+/// neither the run nor the relaxation changes them.
 #[test]
 fn runs_relaxations_and_evaluations_start_from_state_start() {
     use fe_core::fixtures::StringGridFixture;
@@ -209,19 +208,14 @@ fn runs_relaxations_and_evaluations_start_from_state_start() {
     let grid = StringGridFixture::default();
     let (model, _, launched) = grid.launched(30.0, 40.0, 200.0);
     let ball = grid.ball.model();
-    let element_step = |model: &Model, x: &[Vec3], v: &[Vec3]| {
-        // the former set-up: one evaluation without contact state
-        let mut s = State::start(model, x.to_vec(), v.to_vec(), FrameMotion::REST, RunOptions::default().integration()).unwrap();
-        (s.plane, s.ball_string) = (None, None);
-        let n = model.node_count();
-        let (mut b, mut f) = (Buffers::new(model), Forces::new(n));
-        evaluate(model, &mut s, &mut b, &mut f, &vec![Vec3::zeros(); n], SolidOptions { dt: 0.0, viscoelastic: true, energies: true }).unwrap().dt_element
-    };
     for (path, integration) in [("run", RunOptions::default().integration()), ("relax", RelaxOptions::default().integration())] {
         let s = State::start(&model, launched.node_x.clone(), launched.node_v.clone(), FrameMotion::REST, integration).unwrap();
-        let scale = fe_core::options::default_of("run.dt_scale");
-        let dt = scale * element_step(&model, &launched.node_x, &launched.node_v);
-        assert_eq!(s.ball_string.as_ref().unwrap().dt_ref, dt, "{path}: ball-string step");
+        let bs = model.ball_string.as_ref().unwrap();
+        // √(0.1 m/k) over the strings, m the lighter of string and ball node, k = κ·ℓ
+        let expected = (0..bs.string_mass.len())
+            .map(|j| (0.1 * bs.string_mass[j].min(bs.ball_node_mass) / (bs.stiffness_per_length * bs.string_length[j])).sqrt())
+            .fold(f64::INFINITY, f64::min);
+        assert_eq!(s.ball_string.as_ref().unwrap().dt_ref, expected, "{path}: ball-string step");
         let s = State::start(&ball, ball.node_x0.clone(), vec![Vec3::zeros(); ball.node_count()], FrameMotion::REST, integration).unwrap();
         if integration.plane_contact {
             // the plane's stiffness is per unit area, compiled with the model: no step in it

@@ -60,14 +60,10 @@ fn oblique_impact_on_the_grid_rebounds_with_topspin_and_balanced_energy() {
     assert!(model.cable_count() > 0);
 }
 
-/// The ball–string penalty is tied to the default run's step, not to the step a
-/// run takes: half the step (`dt_scale` 0.45) presses the ball into the strings
-/// for the same force as the default step: measured 830.9 and 834.4 N at the
-/// force's sampled peak (831.8 N at a quarter of the step), and the ball leaves at
-/// the same speed to 0.25 % (0.03 % from half to a quarter). A penalty tied to the
-/// run's own step was four times stiffer at half the step: 922 N against 824 N. The
-/// energy stored at the peak is no measure of it: 1.07, 0.90 and 0.90 J, as the
-/// penetration shares itself out among the contacts differently.
+/// The ball–string penalty is per unit length of string, not tied to a step: half
+/// the step (`dt_scale` 0.45) presses the ball into the strings for the same force
+/// as the default step, and the ball leaves at the same speed (a penalty tied to
+/// the run's own step was four times stiffer at half the step: 922 N against 824 N).
 #[test]
 fn half_the_step_leaves_the_contact_compliance_as_it_was() {
     let (model, _, start) = launched();
@@ -85,4 +81,22 @@ fn half_the_step_leaves_the_contact_compliance_as_it_was() {
     assert_eq!(a.0, b.0, "the penalty's step");
     assert!((a.1 - b.1).abs() < 0.01 * a.1, "peak force {} against {}", a.1, b.1);
     assert!((a.2 - b.2).norm() < 5e-3 * a.2.norm(), "leaving velocity {:?} against {:?}", a.2, b.2);
+}
+
+/// The ball–string penalty is the string's per unit length: a ball of twice the cells
+/// (a quarter of the node mass, a shorter stable step) meets the same stiffness per
+/// string and the same penalty step, which the old k = s·m/Δt₀² did not give.
+#[test]
+fn the_contact_stiffness_does_not_follow_the_ball_mesh() {
+    let compiled = |cells: usize| {
+        let ball = BallFixture { cells, prony_scale: 4.0, ..Default::default() };
+        let (model, _, st) = StringGridFixture { ball, ..Default::default() }.launched(20.0, 40.0, 200.0);
+        let bs = model.ball_string.clone().unwrap();
+        (bs, st.ball_string.unwrap().dt_ref)
+    };
+    let ((coarse, coarse_step), (fine, fine_step)) = (compiled(4), compiled(8));
+    assert!(fine.ball_node_mass < 0.5 * coarse.ball_node_mass, "{} against {} kg", fine.ball_node_mass, coarse.ball_node_mass);
+    assert_eq!((coarse.stiffness_per_length, &coarse.string_length), (fine.stiffness_per_length, &fine.string_length));
+    assert_eq!(coarse_step, fine_step, "the penalty's step");
+    assert_eq!(coarse.stiffness_per_length, fe_core::options::default_of("ball_string.stiffness"));
 }

@@ -111,7 +111,7 @@ fn ball_string_from(d: &Bound<'_, PyDict>) -> PyResult<BallStringInput> {
         ball_nodes: nodes.as_array().to_vec(),
         ball_faces: quads(&faces, "ball_string ball_faces")?,
         friction: get(d, "friction")?,
-        penalty_scale: get_or(d, "penalty_scale", default_of("ball_string.penalty_scale"))?,
+        stiffness: get_or(d, "stiffness", default_of("ball_string.stiffness"))?,
         points_per_element: get_or(d, "points_per_element", default_of("ball_string.points_per_element") as usize)?,
     })
 }

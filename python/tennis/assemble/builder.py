@@ -24,7 +24,7 @@ from tennis.assemble.ball import BallInputs, plane_input
 from tennis.assemble.frame import ImpactFrame
 from tennis.assemble.stringbed import StringBed
 from tennis.mesh.ball import BallMesh
-from tennis.presets.model import BALL_STRING_PENALTY_SCALE, POINTS_PER_ELEMENT, STRING_PENALTY_SCALE
+from tennis.presets.model import BALL_STRING_STIFFNESS, POINTS_PER_ELEMENT, STRING_PENALTY_SCALE
 
 
 def outer_faces(mesh: BallMesh) -> np.ndarray:
@@ -112,7 +112,7 @@ class ModelBuilder:
             if ball is not None:
                 args["ball_string"] = {"ball_nodes": ball.mesh.outer_nodes, "ball_faces": outer_faces(ball.mesh),
                                        "friction": self._ball_string_friction,
-                                       "penalty_scale": BALL_STRING_PENALTY_SCALE,
+                                       "stiffness": BALL_STRING_STIFFNESS,
                                        "points_per_element": POINTS_PER_ELEMENT}
         return Assembly(model=_core.Model(**args), ball_nodes=range(n_ball), bed_nodes=range(n_ball, n_ball + n_bed),
                         ball_mesh=None if ball is None else ball.mesh, bed=bed, frame=self._frame)

@@ -1,9 +1,10 @@
 """Model constants: choices of this model rather than measurements, each with the reason
 for its value. Materials, geometry and friction are in the other preset modules.
 
-The plane's penalty stiffness per unit area and the string contacts' penalty scales [-]
-(which multiply the stiffness the core derives for each contact), with the contact points
-per string element, are the core's defaults (its one table of
+The plane's penalty stiffness per unit area, the ball-string contact's per unit length of
+string, the string-string contact's penalty scale [-] (which multiplies the stiffness the
+core derives from the strings' mass and step) and the contact points per string element
+are the core's defaults (its one table of
 defaults and ranges, crates/fe-core/src/options.rs), read here so they exist once.
 """
 
@@ -13,8 +14,11 @@ _core_table = core_ranges()
 
 #: ball-plane contact penalty stiffness per unit area of the ball's surface [N/m^3]
 PLANE_STIFFNESS = _core_table["plane.stiffness"]["default"]
-#: ball-string contact penalty scale [-]
-BALL_STRING_PENALTY_SCALE = _core_table["ball_string.penalty_scale"]["default"]
+#: ball-string contact penalty stiffness per unit length of string [N/m^2]
+BALL_STRING_STIFFNESS = _core_table["ball_string.stiffness"]["default"]
+#: the LS-DYNA deck's ball-string SOFSCL [-] (SOFT 1: SOFSCL x m/dt^2): the scale at which that
+#: penalty equals BALL_STRING_STIFFNESS on the default ball and string at the default step
+DECK_BALL_STRING_SOFSCL = 0.1
 #: string-string contact penalty scale [-]
 STRING_PENALTY_SCALE = _core_table["string_contact.penalty_scale"]["default"]
 #: contact points per cable element against the ball's faces [-] (crates/fe-core/src/contact/ball_string/face.rs)

@@ -200,6 +200,17 @@ impl Cables {
         }
     }
 
+    /// Mean element rest length of each string [m], one per string.
+    pub fn string_element_length(&self) -> Vec<f64> {
+        (0..self.strings.len())
+            .map(|s| {
+                let r = self.string_start[s]..self.string_start[s + 1];
+                let n = r.len().max(1) as f64;
+                self.cable_rest_length[r].iter().sum::<f64>() / n
+            })
+            .collect()
+    }
+
     /// Mean nodal mass of each string [kg] (the contacts' penalty mass).
     pub fn string_node_mass(&self, node_mass: &[f64]) -> Vec<f64> {
         (0..self.strings.len())

@@ -240,7 +240,7 @@ pub fn evaluate(
         }
         if let (Some(cables), Some(bs), Some(st)) = (&model.cables, &model.ball_string, ball_string.as_mut()) {
             zero(ball_force);
-            t.ball_string = ball_string_forces(cables, bs, &model.node_mass, st, x, dx, ball_force);
+            t.ball_string = ball_string_forces(cables, bs, st, x, dx, ball_force);
         }
         t.clock[3] = clock.elapsed().as_secs_f64();
         (t, least)

@@ -21,17 +21,15 @@ pub(super) type Nearest = (u64, f64, usize, usize, f64);
 /// normal against the node's direction from the ball's centre) that the pass keeps.
 const BEHIND_STRING: f64 = 0.5;
 
-/// Capsule contact forces [N] into `force`, added to the totals `t`; `dt2` is Δt₀² [s²].
+/// Capsule contact forces [N] into `force`, added to the totals `t`.
 #[allow(clippy::too_many_arguments)]
 #[inline(always)]
 pub(super) fn capsule_forces(
     cables: &Cables,
     bs: &BallStringContact,
-    node_mass: &[f64],
     st: &mut BallStringState,
     x: &[Vec3],
     dx: &[Vec3],
-    dt2: f64,
     force: &mut [Vec3],
     mut t: ContactTotals,
 ) -> ContactTotals {
@@ -105,7 +103,7 @@ pub(super) fn capsule_forces(
             continue;
         }
         let string = cables.cable_string[closest.3] as usize;
-        let k = bs.penalty_mass(string, node_mass[i]) / dt2;
+        let k = bs.stiffness(string);
         let mut string_dx = Vec3::zeros();
         for ((c, _), w) in directions.iter().zip(&shares) {
             let [a, b] = cables.cable_nodes[c.3].map(|n| n as usize);

@@ -244,7 +244,7 @@ fn gap_on_kept_side(distance: f64, blended: f64, r: f64, depth_limit: f64, last_
     (gap < 0.0 && gap >= -depth_limit).then_some((gap, side))
 }
 
-/// Face contact forces [N] into `force`, added to the totals `t`; `dt2` is Δt₀² [s²].
+/// Face contact forces [N] into `force`, added to the totals `t`.
 #[allow(clippy::too_many_arguments)]
 #[inline(always)]
 pub(super) fn face_forces(
@@ -253,7 +253,6 @@ pub(super) fn face_forces(
     st: &mut BallStringState,
     x: &[Vec3],
     dx: &[Vec3],
-    dt2: f64,
     force: &mut [Vec3],
     mut t: ContactTotals,
 ) -> ContactTotals {
@@ -325,7 +324,7 @@ pub(super) fn face_forces(
         }
         let [a, b] = cables.cable_nodes[e].map(|i| i as usize);
         let string = cables.cable_string[e] as usize;
-        let k = bs.penalty_mass(string, bs.ball_node_mass) / dt2 / per as f64;
+        let k = bs.stiffness(string) / per as f64;
         let mut face_dx = Vec3::zeros();
         for (t, c) in parts.iter().zip(shares) {
             let nodes = bs.surface.faces[t.face as usize];

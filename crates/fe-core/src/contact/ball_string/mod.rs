@@ -9,13 +9,13 @@
 //!
 //! Both have a penalty normal force and Coulomb friction with tangential history
 //! (stick and slip, keyed by the contact so it survives from step to step). The
-//! stiffness is k = min(s·m_string, m_ball)/Δt₀² with m_string a string's nodal
-//! mass, m_ball the ball node's (pass 1) or the mean of the ball's surface nodes
-//! (pass 2) and Δt₀ the default run's first step (`State::start`: the default
-//! `dt_scale` × the elements' stable step, whatever step the run takes); pass 2 divides it among the points
-//! of an element. It is the string's stiffness, so that refining the ball does not
-//! soften the contact; the cap keeps ω·Δt ≤ 1 on a ball node with one contact,
-//! stable with the two or three a node has at a crossing. This module holds the
+//! stiffness is per unit length of string, κ [N/m²] (`ball_string.stiffness` in
+//! the options table): k = κ·ℓ with ℓ the string's mean element length, for a ball
+//! node on a string (pass 1) and shared among the points of an element (pass 2). A
+//! string pressed into the felt then gives the same force per length whatever the
+//! ball's mesh or the step (a stiffness from the nodal mass and the step, s·m/Δt²,
+//! grew as the ball was refined). The step near the strings stays within the
+//! penalty's own, [`BallStringContact::penalty_step`]. This module holds the
 //! inputs, the candidate lists (one broad phase for both passes) and the forces'
 //! entry point; docs/notes/2026-12-19-ball-string-contact.md has the measurements
 //! behind these choices.
@@ -42,8 +42,9 @@ pub struct BallStringInput {
     pub ball_faces: Vec<[u32; 4]>,
     /// Coulomb friction coefficient ball–string [-].
     pub friction: f64,
-    /// Penalty scale s [-], 0 < s ≤ 0.25.
-    pub penalty_scale: f64,
+    /// Penalty stiffness per unit length of string κ [N/m²] (range and default in
+    /// `options::RANGES`, "ball_string.stiffness").
+    pub stiffness: f64,
     /// Contact points per cable element in pass 2 (1 = the nodes only), range and
     /// default in `options::RANGES` ("ball_string.points_per_element").
     pub points_per_element: usize,
@@ -56,11 +57,14 @@ pub struct BallStringContact {
     /// The ball's outer surface: its quads, oriented outwards, and their neighbours.
     pub surface: Surface,
     pub friction: f64,
-    pub penalty_scale: f64,
+    /// Penalty stiffness per unit length of string κ [N/m²].
+    pub stiffness_per_length: f64,
     pub points_per_element: usize,
     /// Mean mass of a ball surface node [kg] and of each string's nodes [kg].
     pub ball_node_mass: f64,
     pub string_mass: Vec<f64>,
+    /// Mean element rest length of each string [m].
+    pub string_length: Vec<f64>,
     /// Candidate-list skin [m].
     pub skin: f64,
     /// Deepest penetration still treated as contact in pass 2 [m].
@@ -74,7 +78,7 @@ impl BallStringContact {
     pub fn new(input: BallStringInput, cables: &Cables, node_x: &[Vec3], node_mass: &[f64]) -> Result<Self, ModelError> {
         let n = node_x.len();
         crate::options::range_of("ball_string.friction").check_as("ball_string friction", input.friction)?;
-        crate::options::range_of("ball_string.penalty_scale").check_as("ball_string penalty_scale", input.penalty_scale)?;
+        crate::options::range_of("ball_string.stiffness").check_as("ball_string stiffness", input.stiffness)?;
         range_of("ball_string.points_per_element").check_as("ball_string points_per_element", input.points_per_element as f64)?;
         if input.ball_nodes.is_empty() || input.ball_faces.is_empty() {
             return Err(ModelError("ball_string needs ball_nodes and ball_faces of the ball's outer surface".into()));
@@ -102,28 +106,39 @@ impl BallStringContact {
             ball_nodes: input.ball_nodes,
             surface: Surface::new(ball_faces, n)?,
             friction: input.friction,
-            penalty_scale: input.penalty_scale,
+            stiffness_per_length: input.stiffness,
             points_per_element: input.points_per_element,
             ball_node_mass,
             string_mass: cables.string_node_mass(node_mass),
+            string_length: cables.string_element_length(),
             skin: 2e-3_f64.max(2.0 * diameter),
             depth_limit: 4e-3,
             dropped_depth: 0.125 * diameter,
         })
     }
 
-    /// The mass [kg] whose m/Δt₀² is the penalty stiffness of a contact of string
-    /// `string` with a ball node of mass `ball_mass` [kg] (see the module note).
+    /// The penalty stiffness [N/m] of a ball node on string `string`, κ·ℓ (pass 2
+    /// divides it among an element's points).
     #[inline]
-    fn penalty_mass(&self, string: usize, ball_mass: f64) -> f64 {
-        (self.penalty_scale * self.string_mass[string]).min(ball_mass)
+    fn stiffness(&self, string: usize) -> f64 {
+        self.stiffness_per_length * self.string_length[string]
+    }
+
+    /// The penalty's own step [s]: the least over the strings of √(s₀·m/k), m the
+    /// lighter of the string's and the mean ball surface node, k = κ·ℓ, s₀ = 0.1: the
+    /// step at which a spring has ω·Δt = √s₀, the margin the mass-based penalty
+    /// k = s₀·m/Δt² had. The step near the strings stays within
+    /// `contact_step_ratio` of it.
+    pub fn penalty_step(&self) -> f64 {
+        const MARGIN: f64 = 0.1;
+        (0..self.string_mass.len()).map(|s| (MARGIN * self.string_mass[s].min(self.ball_node_mass) / self.stiffness(s)).sqrt()).fold(f64::INFINITY, f64::min)
     }
 }
 
 /// Candidates, histories and stiffness of the ball–string contact.
 #[derive(Debug, Clone)]
 pub struct BallStringState {
-    /// Step the stiffness is tied to [s].
+    /// The penalty's own step [s] (`BallStringContact::penalty_step`).
     pub dt_ref: f64,
     pub node_candidates: Candidates,
     pub point_candidates: Candidates,
@@ -153,9 +168,9 @@ pub struct BallStringState {
 }
 
 impl BallStringState {
-    pub fn new(bs: &BallStringContact, dt_ref: f64) -> Self {
+    pub fn new(bs: &BallStringContact) -> Self {
         Self {
-            dt_ref,
+            dt_ref: bs.penalty_step(),
             node_candidates: Candidates::with_capacity(4 * bs.ball_nodes.len()),
             point_candidates: Candidates::with_capacity(4 * bs.surface.faces.len()),
             verlet: Verlet::default(),
@@ -226,7 +241,6 @@ fn rebuild(cables: &Cables, bs: &BallStringContact, st: &mut BallStringState, x:
 pub fn ball_string_forces(
     cables: &Cables,
     bs: &BallStringContact,
-    node_mass: &[f64],
     st: &mut BallStringState,
     x: &[Vec3],
     dx: &[Vec3],
@@ -235,7 +249,6 @@ pub fn ball_string_forces(
     if st.verlet.stale(x, watched(cables, bs), bs.skin) {
         rebuild(cables, bs, st, x);
     }
-    let dt2 = st.dt_ref * st.dt_ref;
-    let t = capsule::capsule_forces(cables, bs, node_mass, st, x, dx, dt2, force, ContactTotals::default());
-    face::face_forces(cables, bs, st, x, dx, dt2, force, t)
+    let t = capsule::capsule_forces(cables, bs, st, x, dx, force, ContactTotals::default());
+    face::face_forces(cables, bs, st, x, dx, force, t)
 }
