@@ -20,14 +20,21 @@
 /// ∂v/∂dⱼ of each distance written into `weights` (same length as `d`, zero for
 /// the distances that take no part). `d` must not be empty.
 pub fn smooth_min(d: &[f64], w: f64, weights: &mut [f64]) -> f64 {
-    let least = d.iter().copied().fold(f64::INFINITY, f64::min);
+    smooth_min_of(d.iter().copied(), w, weights)
+}
+
+/// `smooth_min` of the distances that `d` yields, read where they lie (each pass
+/// clones the iterator): the same operations in the same order, so the same bits.
+#[inline]
+pub fn smooth_min_of(d: impl Iterator<Item = f64> + Clone, w: f64, weights: &mut [f64]) -> f64 {
+    let least = d.clone().fold(f64::INFINITY, f64::min);
     // F(v) = Σ K((dⱼ − v)/w) − 1 is convex and increasing in v, and F(min d) ≥ 0
     // (the least distance gives K(0) = 1): Newton from there falls monotonically
     // onto the root, exactly once the active set settles (F is then quadratic).
     let mut v = least;
     for _ in 0..64 {
         let (mut f, mut slope) = (-1.0, 0.0);
-        for &dj in d {
+        for dj in d.clone() {
             let b = 1.0 - (dj - v) / w;
             if b > 0.0 {
                 f += b * b;
@@ -40,7 +47,7 @@ pub fn smooth_min(d: &[f64], w: f64, weights: &mut [f64]) -> f64 {
         v -= f / slope;
     }
     let mut total = 0.0;
-    for (wj, &dj) in weights.iter_mut().zip(d) {
+    for (wj, dj) in weights.iter_mut().zip(d) {
         *wj = (1.0 - (dj - v) / w).max(0.0);
         total += *wj;
     }
@@ -92,6 +99,39 @@ mod tests {
         // the root: Σ K = 1
         let sum: f64 = d.iter().map(|&dj| (1.0 - (dj - v) / 0.1).max(0.0).powi(2)).sum();
         assert!((sum - 1.0).abs() < 1e-12, "{sum}");
+    }
+
+    /// Read in place through an iterator, the distances give the slice's minimum
+    /// and weights to the bit: random sets, with ties and with distances at the
+    /// width's edge.
+    #[test]
+    fn reading_in_place_gives_the_slices_bits() {
+        let mut seed = 0x853c_49e6_748f_ea9b_u64;
+        let mut unit = move || {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            (seed >> 11) as f64 / (1u64 << 53) as f64
+        };
+        for n in 1..40_000 {
+            let w = 1e-4 * (0.5 + unit());
+            let pairs: Vec<(u32, f64)> = (0..1 + n % 9)
+                .map(|j| {
+                    let d = match j % 4 {
+                        0 => 1e-3,
+                        1 => 1e-3 + w,
+                        _ => 1e-3 + 1.5 * w * unit(),
+                    };
+                    (j as u32, d)
+                })
+                .collect();
+            let d: Vec<f64> = pairs.iter().map(|p| p.1).collect();
+            let (mut a, mut b) = (vec![0.0; d.len()], vec![0.0; d.len()]);
+            let u = smooth_min(&d, w, &mut a);
+            let v = smooth_min_of(pairs.iter().map(|p| p.1), w, &mut b);
+            assert_eq!(u.to_bits(), v.to_bits(), "{d:?}");
+            assert_eq!(a.iter().map(|x| x.to_bits()).collect::<Vec<_>>(), b.iter().map(|x| x.to_bits()).collect::<Vec<_>>());
+        }
     }
 
     /// Along a path on which one distance falls through the others and a third

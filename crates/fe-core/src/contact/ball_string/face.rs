@@ -9,10 +9,14 @@ use rayon::prelude::*;
 use super::{BallStringContact, BallStringState};
 use crate::contact::history::{CarriedContact, ContactTotals};
 use crate::contact::penalty::contact_force;
-use crate::contact::smooth_min::smooth_min;
-use crate::contact::surface::{closest_on_face, face_triangles, Closest};
+use crate::contact::smooth_min::smooth_min_of;
+use crate::contact::surface::Closest;
 use crate::element::cable::Cables;
 use crate::Vec3;
+use search::{closest_faces, Scratch};
+
+mod projection;
+mod search;
 
 /// A ball face at the step's positions: its nodes, centroid, and what bounds it:
 /// the largest centroid–node distance `rho` [m], and a unit normal `normal` (of the
@@ -112,83 +116,6 @@ pub(super) struct Point {
     near: (u32, u32),
 }
 
-/// The closest face (within `reach` [m]) of each contact point of one element, from
-/// its candidate pairs `run` (element, face) with their faces' `slots` in `shapes`,
-/// in point order, with the triangles (into `near`) whose distance lies within the
-/// blend width `width` [m] of the least. `order` is scratch.
-#[allow(clippy::too_many_arguments)]
-fn closest_faces(
-    cables: &Cables,
-    bs: &BallStringContact,
-    x: &[Vec3],
-    run: &[[u32; 2]],
-    slots: &[u32],
-    shapes: &[FaceShape],
-    reach: f64,
-    width: f64,
-    order: &mut Vec<(f64, usize)>,
-    points: &mut Vec<Point>,
-    near: &mut Vec<Near>,
-) {
-    let per = bs.points_per_element;
-    let e = run[0][0] as usize;
-    let [a, b] = cables.cable_nodes[e].map(|n| x[n as usize]);
-    for j in 0..per {
-        let s = j as f64 / per as f64;
-        let p = a + (b - a) * s;
-        order.clear();
-        for (k, &slot) in slots.iter().enumerate() {
-            let face = &shapes[slot as usize];
-            let v = p - face.centre;
-            // a squared test, slack enough to keep every face whose bound below is
-            // within reach, spares the root of the faces out of reach
-            let limit = (reach + face.rho) * (1.0 + 1e-9);
-            if v.norm_squared() <= limit * limit {
-                let bound = face.bound(v);
-                if bound <= reach {
-                    order.push((bound, k));
-                }
-            }
-        }
-        // bounds ascending, ties by face (the run is in face order)
-        order.sort_unstable_by(|u, v| u.0.total_cmp(&v.0).then(u.1.cmp(&v.1)));
-        let mut best: Option<(Closest, usize)> = None;
-        for &(bound, k) in order.iter() {
-            if bound > reach || best.is_some_and(|(b, _)| bound > b.distance) {
-                break;
-            }
-            let f = run[k][1] as usize;
-            let face = &shapes[slots[k] as usize];
-            let at = closest_on_face(p, face.quad, face.centre);
-            if at.distance <= reach && best.map_or(true, |(b, bf)| at.distance < b.distance || (at.distance == b.distance && f < bf)) {
-                best = Some((at, f));
-            }
-        }
-        let Some((closest, face)) = best else {
-            continue;
-        };
-        // the triangles within the width of the least distance (a face's bound is at
-        // most its triangles' distances), in (face, triangle) order: the smooth
-        // minimum does not depend on the order, the bits of its sums do
-        let (least, start) = (closest.distance, near.len());
-        for &(bound, k) in order.iter() {
-            if bound >= least + width {
-                break;
-            }
-            let shape = &shapes[slots[k] as usize];
-            for (distance, weights) in face_triangles(p, shape.quad, shape.centre) {
-                if distance < least + width {
-                    let cp: Vec3 = (0..4).map(|m| shape.quad[m] * weights[m]).sum();
-                    let direction = if distance > 0.0 { (p - cp) / distance } else { Vec3::zeros() };
-                    near.push(Near { face: run[k][1], weights, distance, direction });
-                }
-            }
-        }
-        near[start..].sort_by_key(|t| t.face);
-        points.push(Point { key: (e * per + j) as u64, element: e, along: s, face, closest, near: (start as u32, near.len() as u32) });
-    }
-}
-
 /// The gap [m] (negative: penetration) between the surface of the string at
 /// `point` and the ball's surface, and its side (+1 outside, −1 inside), when pass 2
 /// pushes the point; None when it does not. `blended` is the smooth minimum of the
@@ -255,8 +182,29 @@ pub(super) fn face_forces(
     dx: &[Vec3],
     dt2: f64,
     force: &mut [Vec3],
-    mut t: ContactTotals,
+    t: ContactTotals,
 ) -> ContactTotals {
+    face_forces_by(closest_faces, cables, bs, st, x, dx, dt2, force, t)
+}
+
+/// `face_forces` with the closest faces of each run found by `search`
+/// (`closest_faces`, or in the tests the search it replaced).
+#[allow(clippy::too_many_arguments)]
+#[inline(always)]
+fn face_forces_by<S>(
+    search: S,
+    cables: &Cables,
+    bs: &BallStringContact,
+    st: &mut BallStringState,
+    x: &[Vec3],
+    dx: &[Vec3],
+    dt2: f64,
+    force: &mut [Vec3],
+    mut t: ContactTotals,
+) -> ContactTotals
+where
+    S: Fn(&Cables, &BallStringContact, &[Vec3], &[[u32; 2]], &[u32], &[FaceShape], f64, f64, &mut Scratch, &mut Vec<Point>, &mut Vec<Near>) + Sync,
+{
     // The pairs are sorted by (element, face), so an element's faces are
     // one run; each of its points keeps its closest face (ties: the lower face), and
     // the points come out in key order. Every point of a face lies within `rho` of its
@@ -283,13 +231,13 @@ pub(super) fn face_forces(
         .par_iter()
         .with_min_len(8)
         .fold(
-            || (Vec::new(), Vec::new(), Vec::new()),
-            |(mut order, mut found, mut near), &(start, end)| {
+            || (Scratch::default(), Vec::new(), Vec::new()),
+            |(mut scratch, mut found, mut near), &(start, end)| {
                 let (start, end) = (start as usize, end as usize);
                 let r = cables.radius(pairs[start][0] as usize);
                 let reach = contact_reach(bs.depth_limit, r).min(search_reach);
-                closest_faces(cables, bs, x, &pairs[start..end], &slots[start..end], &shapes, reach, blend_width(r), &mut order, &mut found, &mut near);
-                (order, found, near)
+                search(cables, bs, x, &pairs[start..end], &slots[start..end], &shapes, reach, blend_width(r), &mut scratch, &mut found, &mut near);
+                (scratch, found, near)
             },
         )
         .map(|(_, found, near)| (found, near))
@@ -300,16 +248,14 @@ pub(super) fn face_forces(
         triangles.extend(near);
     }
     st.face_shapes = shapes;
-    let (mut blend, mut distances) = (Vec::new(), Vec::new());
+    let mut blend = Vec::new();
     for point in &points {
         let old = st.point_history.get(point.key);
         let (e, s) = (point.element, point.along);
         let r = cables.radius(e);
         let near = &triangles[point.near.0 as usize..point.near.1 as usize];
-        distances.clear();
-        distances.extend(near.iter().map(|t| t.distance));
         blend.resize(near.len(), 0.0);
-        let blended = smooth_min(&distances, blend_width(r), &mut blend);
+        let blended = smooth_min_of(near.iter().map(|t| t.distance), blend_width(r), &mut blend);
         let Some((gap, side, direction)) = pushed_gap(cables, bs, x, point, blended, old) else {
             continue;
         };

@@ -1,5 +1,7 @@
 use super::*;
 use crate::contact::surface::tests::closest_on_face_by_scan;
+use crate::contact::smooth_min::smooth_min;
+use crate::contact::surface::{closest_on_face, face_triangles};
 use crate::fixtures::{BallFixture, StringGridFixture};
 use crate::solver::{run, RunOptions};
 
@@ -72,7 +74,7 @@ fn pruned_face_search_finds_the_contacts_of_a_full_search() {
                     .collect()
             };
             let (mut fast, mut fast_near) = (Vec::new(), Vec::new());
-            closest_faces(cables, bs, x, run, &bst.point_slots[start..end], &shapes, reach, width, &mut Vec::new(), &mut fast, &mut fast_near);
+            closest_faces(cables, bs, x, run, &bst.point_slots[start..end], &shapes, reach, width, &mut Scratch::default(), &mut fast, &mut fast_near);
             let fast = pushed_of(fast, fast_near);
             // every face of the run, every triangle, no bound: the least distance
             // within the search reach, ties to the lower face, and every triangle
@@ -107,4 +109,198 @@ fn pruned_face_search_finds_the_contacts_of_a_full_search() {
         }
     }
     assert!(checked > 100 && pushed > 10, "{checked} points checked, {pushed} pushed");
+}
+
+/// The search that `closest_faces` replaced, as it was: `closest_on_face` for the
+/// closest face, then `face_triangles` again on every face within the blend width.
+#[allow(clippy::too_many_arguments)]
+fn closest_faces_reference(
+    cables: &Cables,
+    bs: &BallStringContact,
+    x: &[Vec3],
+    run: &[[u32; 2]],
+    slots: &[u32],
+    shapes: &[FaceShape],
+    reach: f64,
+    width: f64,
+    scratch: &mut Scratch,
+    points: &mut Vec<Point>,
+    near: &mut Vec<Near>,
+) {
+    let per = bs.points_per_element;
+    let order = &mut scratch.order;
+    let e = run[0][0] as usize;
+    let [a, b] = cables.cable_nodes[e].map(|n| x[n as usize]);
+    for j in 0..per {
+        let s = j as f64 / per as f64;
+        let p = a + (b - a) * s;
+        order.clear();
+        for (k, &slot) in slots.iter().enumerate() {
+            let face = &shapes[slot as usize];
+            let v = p - face.centre;
+            // a squared test, slack enough to keep every face whose bound below is
+            // within reach, spares the root of the faces out of reach
+            let limit = (reach + face.rho) * (1.0 + 1e-9);
+            if v.norm_squared() <= limit * limit {
+                let bound = face.bound(v);
+                if bound <= reach {
+                    order.push((bound, k));
+                }
+            }
+        }
+        // bounds ascending, ties by face (the run is in face order)
+        order.sort_unstable_by(|u, v| u.0.total_cmp(&v.0).then(u.1.cmp(&v.1)));
+        let mut best: Option<(Closest, usize)> = None;
+        for &(bound, k) in order.iter() {
+            if bound > reach || best.is_some_and(|(b, _)| bound > b.distance) {
+                break;
+            }
+            let f = run[k][1] as usize;
+            let face = &shapes[slots[k] as usize];
+            let at = closest_on_face(p, face.quad, face.centre);
+            if at.distance <= reach && best.map_or(true, |(b, bf)| at.distance < b.distance || (at.distance == b.distance && f < bf)) {
+                best = Some((at, f));
+            }
+        }
+        let Some((closest, face)) = best else {
+            continue;
+        };
+        // the triangles within the width of the least distance (a face's bound is at
+        // most its triangles' distances), in (face, triangle) order: the smooth
+        // minimum does not depend on the order, the bits of its sums do
+        let (least, start) = (closest.distance, near.len());
+        for &(bound, k) in order.iter() {
+            if bound >= least + width {
+                break;
+            }
+            let shape = &shapes[slots[k] as usize];
+            for (distance, weights) in face_triangles(p, shape.quad, shape.centre) {
+                if distance < least + width {
+                    let cp: Vec3 = (0..4).map(|m| shape.quad[m] * weights[m]).sum();
+                    let direction = if distance > 0.0 { (p - cp) / distance } else { Vec3::zeros() };
+                    near.push(Near { face: run[k][1], weights, distance, direction });
+                }
+            }
+        }
+        near[start..].sort_by_key(|t| t.face);
+        points.push(Point { key: (e * per + j) as u64, element: e, along: s, face, closest, near: (start as u32, near.len() as u32) });
+    }
+}
+
+fn v_bits(v: Vec3) -> [u64; 3] {
+    [v.x.to_bits(), v.y.to_bits(), v.z.to_bits()]
+}
+
+/// Every bit of the points and triangles a search found.
+fn found_bits(points: &[Point], near: &[Near]) -> Vec<u64> {
+    let mut bits = Vec::new();
+    for p in points {
+        let c = &p.closest;
+        bits.extend([p.key, p.element as u64, p.along.to_bits(), p.face as u64, p.near.0 as u64, p.near.1 as u64]);
+        bits.extend([c.distance.to_bits(), c.triangle as u64]);
+        bits.extend(v_bits(c.normal));
+        bits.extend(c.weights.map(f64::to_bits));
+        bits.extend(c.triangle_weights.map(f64::to_bits));
+    }
+    for t in near {
+        bits.extend([t.face as u64, t.distance.to_bits()]);
+        bits.extend(t.weights.map(f64::to_bits));
+        bits.extend(v_bits(t.direction));
+    }
+    bits
+}
+
+/// Both searches over `run` (faces `slots` of `shapes`) for element `e` at `x`: the
+/// same points, closest points and near triangles, to the bit; returns the points.
+#[allow(clippy::too_many_arguments)]
+fn same_search(cables: &Cables, bs: &BallStringContact, x: &[Vec3], run: &[[u32; 2]], slots: &[u32], shapes: &[FaceShape], reach: f64, width: f64) -> Vec<Point> {
+    let (mut fast, mut fast_near, mut old, mut old_near) = (Vec::new(), Vec::new(), Vec::new(), Vec::new());
+    closest_faces(cables, bs, x, run, slots, shapes, reach, width, &mut Scratch::default(), &mut fast, &mut fast_near);
+    closest_faces_reference(cables, bs, x, run, slots, shapes, reach, width, &mut Scratch::default(), &mut old, &mut old_near);
+    assert_eq!(found_bits(&fast, &fast_near), found_bits(&old, &old_near), "element {} at {:?}", run[0][0], cables.cable_nodes[run[0][0] as usize]);
+    fast
+}
+
+/// The search that projects each face once finds what the search that projected
+/// the closest face twice found, to the bit: on the runs of an oblique spinning
+/// impact, and on a string laid along the ball's edges, through its nodes and its
+/// faces' centroids, on the surface and off it, against every face (where the
+/// closest point sits on a vertex or an edge and faces and triangles tie).
+#[test]
+fn the_single_projection_search_finds_the_old_searchs_points_bit_for_bit() {
+    let ball = BallFixture { cells: 4, prony_scale: 4.0, ..Default::default() };
+    let (model, _, mut st) = StringGridFixture { ball, ..Default::default() }.launched(20.0, 40.0, 200.0);
+    let (cables, bs) = (model.cables.as_ref().unwrap(), model.ball_string.as_ref().unwrap());
+    let search_reach = bs.depth_limit + 2.0 * cables.strings.iter().map(|s| s.diameter).fold(0.0, f64::max);
+    let (mut found, mut ties, mut on_edges) = (0, 0, 0);
+    for end_time in [1e-4, 4e-4, 8e-4] {
+        run(&model, &mut st, &RunOptions { end_time, ..Default::default() }).expect("impact runs");
+        let bst = st.ball_string.as_ref().unwrap();
+        let x = &st.node_x;
+        let shapes: Vec<FaceShape> = bst.point_faces.iter().map(|&f| FaceShape::of(bs, x, f)).collect();
+        for &(start, end) in &bst.point_runs {
+            let (start, end) = (start as usize, end as usize);
+            let r = cables.radius(bst.point_candidates.pairs[start][0] as usize);
+            let (reach, width) = (contact_reach(bs.depth_limit, r).min(search_reach), blend_width(r));
+            found += same_search(cables, bs, x, &bst.point_candidates.pairs[start..end], &bst.point_slots[start..end], &shapes, reach, width).len();
+        }
+        // element 0 moved onto the ball, against all its faces
+        let faces = &bs.surface.faces;
+        let all: Vec<FaceShape> = (0..faces.len() as u32).map(|f| FaceShape::of(bs, x, f)).collect();
+        let slots: Vec<u32> = (0..faces.len() as u32).collect();
+        let run_all: Vec<[u32; 2]> = slots.iter().map(|&f| [0, f]).collect();
+        let r = cables.radius(0);
+        let (reach, width) = (contact_reach(bs.depth_limit, r).min(search_reach), blend_width(r));
+        let [i, j] = cables.cable_nodes[0].map(|n| n as usize);
+        for (f, q) in faces.iter().enumerate().step_by(7) {
+            let centre = all[f].centre;
+            let next = all[bs.surface.faces.iter().position(|g| g.contains(&q[1]) && g != q).unwrap()].centre;
+            let (a, b) = (x[q[0] as usize], x[q[1] as usize]);
+            let out = (centre - all.iter().map(|s| s.centre).sum::<Vec3>() / all.len() as f64).normalize();
+            for (from, to) in [(a, b), (a, centre), (centre, next), (a, a + (b - a) * 2.0)] {
+                for offset in [0.0, 0.25 * r, 0.9 * r, -0.5 * r] {
+                    let mut moved = x.clone();
+                    (moved[i], moved[j]) = (from + out * offset, to + out * offset);
+                    for p in same_search(cables, bs, &moved, &run_all, &slots, &all, reach, width) {
+                        let zeros = p.closest.triangle_weights.iter().filter(|&&w| w == 0.0).count();
+                        on_edges += (zeros > 0) as usize;
+                        let tied = run_all.iter().filter(|&&[_, g]| closest_on_face(moved[i] + (moved[j] - moved[i]) * p.along, all[g as usize].quad, all[g as usize].centre).distance == p.closest.distance).count();
+                        ties += (tied > 1) as usize;
+                        found += 1;
+                    }
+                }
+            }
+        }
+    }
+    assert!(found > 1000 && ties > 20 && on_edges > 100, "{found} points found, {ties} with faces tied, {on_edges} on edges or vertices");
+}
+
+/// The pass's forces, totals and contact histories are those of the old search, to
+/// the bit, over an oblique spinning impact.
+#[test]
+fn face_forces_match_the_old_search_bit_for_bit() {
+    let ball = BallFixture { cells: 4, prony_scale: 4.0, ..Default::default() };
+    let (model, _, mut st) = StringGridFixture { ball, ..Default::default() }.launched(20.0, 40.0, 200.0);
+    let (cables, bs) = (model.cables.as_ref().unwrap(), model.ball_string.as_ref().unwrap());
+    let mut active = 0;
+    for end_time in [2e-4, 5e-4, 8e-4, 1.1e-3] {
+        run(&model, &mut st, &RunOptions { end_time, ..Default::default() }).expect("impact runs");
+        let bst = st.ball_string.as_ref().unwrap();
+        let x = &st.node_x;
+        let dx: Vec<Vec3> = st.node_v.iter().map(|v| v * 2e-7).collect();
+        let dt2 = bst.dt_ref * bst.dt_ref;
+        let forces = |search: &dyn Fn(&mut BallStringState, &mut [Vec3]) -> ContactTotals| {
+            let mut state = bst.clone();
+            let mut force = vec![Vec3::zeros(); x.len()];
+            let t = search(&mut state, &mut force);
+            let totals = [t.penalty_energy, t.stick_energy, t.dissipated, t.ball_normal.x, t.ball_normal.y, t.ball_normal.z, t.ball_friction.x, t.ball_friction.y, t.ball_friction.z].map(f64::to_bits);
+            let sums = [state.dissipated, state.released, state.opened].map(f64::to_bits);
+            (force.iter().flat_map(|f| v_bits(*f)).collect::<Vec<_>>(), totals, t.active, sums, format!("{:?}", state.point_history))
+        };
+        let new = forces(&|s, f| face_forces(cables, bs, s, x, &dx, dt2, f, ContactTotals::default()));
+        let old = forces(&|s, f| face_forces_by(closest_faces_reference, cables, bs, s, x, &dx, dt2, f, ContactTotals::default()));
+        assert!(new == old, "the forces at {end_time} s differ");
+        active += new.2;
+    }
+    assert!(active > 20, "{active} contacts");
 }
