@@ -35,14 +35,15 @@ def free_port() -> int:
 
 
 class Server:
-    """`tennis gui` on a free loopback port, the run history in ``out``."""
+    """`tennis gui` on a free loopback port, the run history in ``out``; ``env``: variables added to
+    the server's environment."""
 
-    def __init__(self, out: Path):
-        self.out, self.port, self.proc = out, free_port(), None
+    def __init__(self, out: Path, env: dict | None = None):
+        self.out, self.port, self.proc, self.env = out, free_port(), None, dict(env or {})
         self.url = f"http://127.0.0.1:{self.port}"
 
     def start(self) -> "Server":
-        env = dict(os.environ)  # the server imports the tennis these tests import (the installed wheel in CI)
+        env = {**os.environ, **self.env}  # the server imports the tennis these tests import (the installed wheel in CI)
         env.pop("PYTEST_CURRENT_TEST", None)  # NiceGUI takes its own test mode from it: this is a real server
         self.proc = subprocess.Popen([sys.executable, "-m", "tennis.cli", "gui", "--port", str(self.port),
                                       "--out", str(self.out)], env=env, stdout=subprocess.PIPE,

@@ -8,11 +8,20 @@ server dies. The core's progress callback (tennis.progress) is sent back on a qu
 at most every ``PROGRESS_INTERVAL`` seconds. At most ``slots`` runs (the core count)
 work at once; the rest wait in order. Cancel ends a waiting run at once and a working
 one by terminating its process. A diverging run (SimulationError) is a failed run with
-its diagnosis; the server goes on serving.
+its diagnosis, the core's own message (as `tennis run` prints it, exit code 3); the server
+goes on serving.
+
+Test-only: with the environment variable ``TENNIS_GUI_TEST_DIVERGE_SPEED`` set to a speed [m/s],
+a worker whose shot has that inbound speed kicks one ball node inwards at ``DIVERGE_KICK`` before
+the impact run (``diverging``), a motion the explicit step cannot follow: the core's watchdog stops
+the run a few steps in with its diagnosis (time, step, part, element, node). Only the worker
+process reads the variable; nothing on the page can set it. The browser test of a diverging run
+(tests/gui/test_divergence.py) starts the server with it.
 """
 
 from __future__ import annotations
 
+import contextlib
 import multiprocessing as mp
 import os
 import queue
@@ -32,6 +41,50 @@ from tennis.spec import spec_from_dict
 
 #: the least time between two progress messages of a run [s]
 PROGRESS_INTERVAL = 0.1
+#: test-only: the inbound speed [m/s] of the shots whose run is made to diverge (``diverging``)
+DIVERGE_ENV = "TENNIS_GUI_TEST_DIVERGE_SPEED"
+#: test-only: the speed [m/s] one ball node is kicked at towards the ball's centre
+DIVERGE_KICK = 1.0e4
+
+
+@contextlib.contextmanager
+def diverging(inputs: dict):
+    """Test-only (``DIVERGE_ENV``): within it, a racket shot of the variable's inbound speed starts
+    with its first ball node moving at DIVERGE_KICK towards the ball's centre, which the core's
+    explicit step cannot follow: the run diverges and tennis.SimulationError carries the core's
+    diagnosis. Without the variable, or for any other shot, it changes nothing."""
+    speed = os.environ.get(DIVERGE_ENV)
+    if not speed or inputs.get("speed") != float(speed):
+        yield
+        return
+    from tennis.scenes import racket
+
+    launch = racket.launch
+
+    def kicked(*args, **kwargs):
+        x, v = launch(*args, **kwargs)
+        inwards = x.mean(axis=0) - x[0]
+        v = v.copy()
+        v[0] += DIVERGE_KICK * inwards / (inwards @ inwards) ** 0.5
+        return x, v
+
+    racket.launch = kicked
+    try:
+        yield
+    finally:
+        racket.launch = launch
+
+
+def failure_text(e: Exception) -> str:
+    """One line on a failed run: a SimulationError's diagnosis (its first argument: the core's
+    message, as `tennis run` prints it), a SpecError's message, else the error's type and text."""
+    if isinstance(e, SimulationError):
+        text = str(e.args[0]) if e.args else str(e)
+    elif isinstance(e, (SpecError, RuntimeError)):
+        text = str(e)
+    else:
+        text = f"{type(e).__name__}: {e}"
+    return " ".join(text.split())
 
 
 def _work(run_id: str, inputs: dict, folder: str, messages, flight_start=None) -> None:
@@ -48,7 +101,7 @@ def _work(run_id: str, inputs: dict, folder: str, messages, flight_start=None) -
 
     messages.put((run_id, "started", {"at": time.time()}))
     try:
-        with warnings.catch_warnings(record=True) as caught:
+        with warnings.catch_warnings(record=True) as caught, diverging(inputs):
             warnings.simplefilter("always", RuntimeWarning)
             result = run(spec_from_dict(inputs), threads=int(os.environ.get("TENNIS_GUI_THREADS", "0")),
                          progress=progress, record_interval=RECORD_INTERVAL)
@@ -56,10 +109,8 @@ def _work(run_id: str, inputs: dict, folder: str, messages, flight_start=None) -
         flight = None if flight_start is None else json_clean(landing(result.summary, flight_start))
         messages.put((run_id, "done", {"summary": result.summary, "flight": flight,
                                        "warnings": [str(w.message) for w in caught]}))
-    except (SimulationError, SpecError, RuntimeError) as e:
-        messages.put((run_id, "failed", {"error": " ".join(str(e).split())}))
-    except Exception as e:  # anything else is a failed run too: the server keeps serving
-        messages.put((run_id, "failed", {"error": f"{type(e).__name__}: {' '.join(str(e).split())}"}))
+    except Exception as e:  # a diverging run, bad input or anything else: a failed run, the server keeps serving
+        messages.put((run_id, "failed", {"error": failure_text(e)}))
 
 
 @dataclass
