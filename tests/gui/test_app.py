@@ -23,6 +23,7 @@ except ImportError:  # the browser fixture skips (fails in CI) and says how to g
     expect = None
 
 import tennis
+import tennis.results.table
 from tennis.results.table import cell
 
 from .conftest import ROOT
@@ -107,9 +108,19 @@ def test_the_banner_names_the_address_and_the_shot_runs_as_tennis_run(first_run,
     page, _, meta = first_run
     assert meta["status"] == "done" and meta["inputs"]["mesh"] == "coarse"
     expected = tennis.run(tennis.spec_from_dict(SPEC)).summary
-    assert shown_value(page, "rebound_speed") == cell(expected["rebound_speed"])
-    assert shown_value(page, "contact_time_ms") == cell(expected["contact_time_ms"])
-    assert shown_value(page, "rebound_speed", 2) == "m/s"
+    assert shown_value(page, "Rebound speed [m/s]") == cell(expected["rebound_speed"])
+    assert shown_value(page, "Contact time [ms]") == cell(expected["contact_time_ms"])
+    # the quantities in words, each with its unit; no key names
+    from tennis.gui.scene import SUMMARY_ROWS
+    from tennis.results.keys import label
+
+    names = page.locator("[data-testid=summary] tbody tr td:first-child").all_inner_texts()
+    assert names == [label(k) for k in SUMMARY_ROWS if tennis.results.table.value_at(expected, k) is not None]
+    assert "Rebound angle [deg]" in names and "Peak force [N]" in names and "Normal COR" in names
+    assert shown_value(page, "Rebound angle [deg]") == cell(expected["rebound_angle_deg"])
+    head = page.locator("[data-testid=summary] thead").inner_text()
+    assert "quantity" in head and "unit" not in head and "rebound_speed" not in page.locator(
+        "[data-testid=summary]").inner_text()
 
 
 def test_a_bad_value_is_marked_on_its_field_and_starts_no_run(browser, server):
@@ -200,8 +211,10 @@ def test_two_runs_compare_side_by_side(first_run, server):
     head = page.locator("[data-testid=summary] thead")
     expect(head).to_contain_text(meta["id"][:6], timeout=5000)
     assert second["id"][:6] in head.inner_text()
-    a, b = float(shown_value(page, "rebound_speed", 1)), float(shown_value(page, "rebound_speed", 2))
+    a, b = float(shown_value(page, "Rebound speed [m/s]", 1)), float(shown_value(page, "Rebound speed [m/s]", 2))
     assert b < a  # the second column is the first run's, at 15 m/s against 20 m/s
+    angle = page.locator("[data-testid=summary] tbody tr", has_text="Rebound angle [deg]").locator("td")
+    assert angle.count() == 3  # the label and both runs' values, in the one table of labels
 
 
 def test_the_exported_toml_runs_with_tennis_run_and_gives_the_same_numbers(first_run, server, tmp_path):

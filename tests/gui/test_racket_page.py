@@ -76,7 +76,10 @@ def test_a_custom_racket_fitted_to_targets_runs_as_the_apis(browser, server):
     assert props_value(page, "mass", "run-racket", 2) == "g"
     expected = tennis.run(spec).summary
     from tennis.results.table import cell
-    assert shown_value(page, "rebound_speed") == cell(expected["rebound_speed"])
+    assert shown_value(page, "Rebound speed [m/s]") == cell(expected["rebound_speed"])
+    # a free racket's handle vibration, in words with its unit
+    peak = expected["handle_vibration"]["peak_acceleration_m_s2"]
+    assert shown_value(page, "Handle peak acceleration [m/s²]") == cell(peak)
     page.close()
 
 

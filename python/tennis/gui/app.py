@@ -23,7 +23,7 @@ from tennis.gui.scene import SUMMARY_ROWS, draw, force_chart_options, frame_snap
 from tennis.gui.studies import Studies, csv_of
 from tennis.study.folder import StudyFolder
 from tennis.gui.worker import Runner
-from tennis.results.keys import SUMMARY_KEYS
+from tennis.results.keys import label
 from tennis.results.table import cell, value_at
 
 #: how often the page and the queue are brought up to date [s]
@@ -42,8 +42,7 @@ def _summary_rows(summaries: dict[str, dict]) -> list[dict]:
         values = {name: value_at(s, key) for name, s in summaries.items()}
         if all(v is None for v in values.values()):
             continue
-        k = SUMMARY_KEYS.get(key)
-        rows.append({"quantity": key, **{n: cell(v) for n, v in values.items()}, "unit": k.unit if k else ""})
+        rows.append({"quantity": label(key), **{n: cell(v) for n, v in values.items()}})
     return rows
 
 
@@ -108,20 +107,26 @@ def create(out: str | Path, *, slots: int | None = None) -> tuple[History, Runne
                     pick_b = ui.select({}, label="compare with", clearable=True, on_change=lambda: show()).classes(
                         "w-96").props("data-testid=pick-b")
                 diagnosis = ui.label("").classes("text-negative").props("data-testid=diagnosis")
-                table = ui.table(columns=[], rows=[]).props("dense data-testid=summary")
-                racket_table = ui.table(columns=[], rows=[]).props("dense data-testid=run-racket")
+                with ui.row().classes("items-start w-full no-wrap"):
+                    with ui.column():  # the numbers first, beside the 3-D view
+                        table = ui.table(columns=[], rows=[]).props("dense data-testid=summary")
+                        racket_table = ui.table(columns=[], rows=[]).props("dense data-testid=run-racket")
+                    with ui.column():
+                        ui.label("ball and strings, racket frame (drag to turn, scroll to zoom)").classes(
+                            "text-caption")
+                        view = ui.scene(width=560, height=400, grid=False, background_color="#ffffff").props(
+                            "data-testid=view")
+                        with ui.row().classes("items-center") as player:
+                            play = ui.button("play", on_click=lambda: toggle_play()).props("data-testid=play")
+                            slider = ui.slider(min=0, max=1, step=1, value=0,
+                                               on_change=lambda e: to_frame(e.value)).classes("w-64").props(
+                                "data-testid=time-slider")
+                            time_label = ui.label("").props("data-testid=time")
                 landing_label = ui.label("").props("data-testid=landing")
                 court = ui.html("", sanitize=False).props("data-testid=court")  # our own SVG
                 chart = ui.echart(force_chart_options({})).classes("w-full h-64").props("data-testid=chart")
                 deflection = ui.echart(force_chart_options({})).classes("w-full h-64").props(
                     "data-testid=deflection")
-                view = ui.scene(width=640, height=400, grid=False, background_color="#ffffff").props(
-                    "data-testid=view")
-                with ui.row().classes("items-center w-full") as player:
-                    play = ui.button("play", on_click=lambda: toggle_play()).props("data-testid=play")
-                    slider = ui.slider(min=0, max=1, step=1, value=0, on_change=lambda e: to_frame(e.value)).classes(
-                        "w-96").props("data-testid=time-slider")
-                    time_label = ui.label("").props("data-testid=time")
                 player.visible = False
                 player_timer = ui.timer(PLAY_INTERVAL, lambda: step(), active=False)
             with ui.tab_panel("Studies"):
@@ -171,8 +176,7 @@ def create(out: str | Path, *, slots: int | None = None) -> tuple[History, Runne
             diagnosis.text = " ".join(f"{r[:6]}: {m['error']}" for r, m in metas.items() if m.get("error"))
             names = {r: f"{r[:6]}" for r in done}
             table.columns = [{"name": "quantity", "label": "quantity", "field": "quantity", "align": "left"},
-                             *({"name": names[r], "label": names[r], "field": names[r]} for r in done),
-                             {"name": "unit", "label": "unit", "field": "unit", "align": "left"}]
+                             *({"name": names[r], "label": names[r], "field": names[r]} for r in done)]
             table.rows = _summary_rows({names[r]: m["summary"] for r, m in done.items()})
             table.update()
             show_rackets(metas)

@@ -12,12 +12,12 @@ from __future__ import annotations
 import numpy as np
 from nicegui import ui
 
+from tennis.results.keys import LABELS
+
 #: metres -> scene units
 SCALE = 10.0
-#: the summary rows of the results table: key, label (the unit: tennis.results.keys)
-SUMMARY_ROWS = ("rebound_speed", "rebound_angle_deg", "rebound_spin", "rebound_sidespin", "normal_cor",
-                "contact_time_ms", "peak_force_n", "max_deformation_mm", "bed_deflection_mm",
-                "frame_deflection_mm", "handle_vibration.peak_acceleration_m_s2", "energy_error")
+#: the summary rows of the results table, in order (their labels, with the unit: tennis.results.keys.label)
+SUMMARY_ROWS = tuple(LABELS)
 
 
 #: the colours of the ball's and the strings' points

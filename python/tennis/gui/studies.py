@@ -26,6 +26,7 @@ from tennis.presets.ball import OUTER_RADIUS
 from tennis.presets.strings import PATTERNS
 from tennis.spec.racket import RACKET_PRESET_NAMES
 from tennis.spec.racket_shot import parse_point
+from tennis.results.keys import label
 from tennis.spec.strings import StringBedSpec
 from tennis.study.map import map_points, map_study_toml
 from tennis.study.engine import study_run
@@ -159,7 +160,7 @@ class Studies:
                                  ).classes("w-96")
         self.runner = ui.select(list(RUNNERS), value="dask", label="runner").classes("w-96").props(
             "data-testid=study-runner")
-        self.output = ui.select(list(MAP_OUTPUTS), value="rebound_speed", label="map of",
+        self.output = ui.select({k: label(k) for k in MAP_OUTPUTS}, value="rebound_speed", label="map of",
                                 on_change=lambda: self.tick(force=True)).classes("w-96")
         ui.button("Run study", on_click=self.start).props("data-testid=study-run")
         self.message = ui.label("").classes("text-negative").props("data-testid=study-message")
@@ -168,8 +169,9 @@ class Studies:
         w, h = bed_size(StringBedSpec().length / 2, StringBedSpec().width / 2)
         self.view = ui.interactive_image(blank_source(w, h), size=(w, h)).props("data-testid=study-map").style(
             f"width:{w}px")
-        self.table = ui.table(columns=[{"name": k, "label": k, "field": k} for k in ("at", "speed", "tension", "racket",
-                                                                                    "status", *MAP_OUTPUTS)],
+        heads = {"at": "impact point x, y [m]", "speed": "speed [m/s]", "tension": "tension", "racket": "racket",
+                 "status": "status", **{k: label(k) for k in MAP_OUTPUTS}}
+        self.table = ui.table(columns=[{"name": k, "label": t, "field": k} for k, t in heads.items()],
                               rows=[]).props("dense data-testid=study-table")
         self.link = ui.column()
         self.shown = None

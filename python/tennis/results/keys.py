@@ -180,6 +180,32 @@ STRINGBED_REPORT_KEYS: dict[str, Key] = {
 }
 
 
+#: the summary keys a page shows, in words (label() adds the unit): the design tool's results, comparison and
+#: string-bed map
+LABELS: dict[str, str] = {
+    "rebound_speed": "Rebound speed",
+    "rebound_angle_deg": "Rebound angle",
+    "rebound_spin": "Rebound spin (+ topspin)",
+    "rebound_sidespin": "Rebound sidespin",
+    "normal_cor": "Normal COR",
+    "contact_time_ms": "Contact time",
+    "peak_force_n": "Peak force",
+    "max_deformation_mm": "Ball deformation",
+    "bed_deflection_mm": "String-bed deflection",
+    "frame_deflection_mm": "Frame deflection at the impact point",
+    "handle_vibration.peak_acceleration_m_s2": "Handle peak acceleration",
+    "energy_error": "Energy error",
+}
+
+
+def label(name: str) -> str:
+    """Summary key ``name`` in words with its unit: "Rebound angle [deg]", "Handle peak acceleration
+    [m/s²]"; a ratio ("-") without one; a key not in LABELS by its name."""
+    words = LABELS.get(name, name)
+    u = SUMMARY_KEYS[name].unit if name in SUMMARY_KEYS else ""
+    return f"{words} [{u.replace('^2', '²')}]" if u and u != "-" else words
+
+
 def unit(name: str) -> str:
     """The unit of summary key ``name`` (dotted for nested keys); KeyError if it is not in the table."""
     return SUMMARY_KEYS[name].unit
