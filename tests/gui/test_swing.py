@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import os
 import re
+import time
 
 import pytest
 
@@ -41,11 +42,14 @@ def test_the_default_swing_is_the_demos_forehand_and_its_toml_reads_back(tmp_pat
 
 @pytest.mark.parametrize("changes, field, words", [
     ({"face_angle": 95.0}, "face_angle", "swing.face_angle = 95.0: allowed (-90, 90) deg"),
-    ({"racket_velocity": "17,0"}, "racket_velocity", "swing.racket_velocity = '17,0': expected three numbers"),
-    ({"ball_velocity": "0,0,70"}, "ball_velocity", "swing.ball_velocity = '0,0,70': allowed magnitude <= 60 m/s"),
+    ({"racket_velocity_z": None}, "racket_velocity_z",
+     "swing.racket_velocity = [17.0, 0.0, None]: expected three numbers x,y,z in m/s"),
+    ({"ball_velocity_z": 70.0}, "ball_velocity_z", "swing.ball_velocity = [-19.8, 0.0, 70.0]: allowed magnitude <= 60 m/s"),
+    ({"racket_angular_velocity_y": 500.0}, "racket_angular_velocity_y",
+     "swing.racket_angular_velocity = [-10.0, 500.0, 20.0]: allowed magnitude <= 200 rad/s"),
     ({"ball_topspin_rpm": 90000.0}, "ball_topspin_rpm", "swing.ball_topspin_rpm = 90000.0"),
-    ({"flight_start": "-12,0"}, "flight_start", "flight.start = [-12.0, 0.0]: expected three numbers x,y,z in m"),
-    ({"flight_start": "-12,0,9"}, "flight_start", "flight.start.z = 9.0: allowed [0.05, 4] m"),
+    ({"flight_start_y": None}, "flight_start_y", "flight.start = [-12.385, None, 1.5]: expected three numbers x,y,z in m"),
+    ({"flight_start_z": 9.0}, "flight_start_z", "flight.start.z = 9.0: allowed [0.05, 4] m"),
     ({"mount": "head-clamped"}, "mount", "mount = 'head-clamped': a swing needs a racket that moves"),
 ])
 def test_a_bad_swing_field_is_the_specs_message_on_its_own_field(changes, field, words):
@@ -77,7 +81,7 @@ def test_a_swing_run_from_the_page_shows_where_tennis_flight_lands_it(browser, s
     from tennis.flight import fly
     from tennis.spec.flight import FlightSpec
 
-    from .test_app import open_app, run_and_wait, set_select, tab
+    from .test_app import open_app, run_and_wait, set_number, set_select, tab
 
     page, _ = open_app(browser, server)
     tab(page, "Ball")
@@ -85,7 +89,24 @@ def test_a_swing_run_from_the_page_shows_where_tennis_flight_lands_it(browser, s
     tab(page, "Shot")
     set_select(page, "shot_frame", SWING)
     expect(page.locator("[data-field=speed]")).to_be_hidden()
-    expect(page.locator("[data-field=ball_velocity] input")).to_have_value("-19.8,0,-2.8")
+    for axis, value, unit in (("x", "-19.8", "m/s"), ("y", "0", "m/s"), ("z", "-2.8", "m/s")):
+        box = page.locator(f"[data-field=ball_velocity_{axis}]")
+        expect(box.locator("input")).to_have_value(value)
+        expect(box).to_contain_text(f"{axis} [{unit}]")
+    expect(page.locator("[data-field=ball_velocity]")).to_contain_text("swing: ball velocity before impact, court frame")
+    # a bad z component: the spec's message on that field, and no run starts
+    set_number(page, "ball_velocity_z", 70)
+    before = sorted(p.name for p in (server.out / "runs").glob("*"))
+    tab(page, "Run")
+    page.get_by_test_id("run").click()
+    message = "swing.ball_velocity = [-19.8, 0.0, 70.0]: allowed magnitude <= 60 m/s"
+    expect(page.get_by_test_id("form-error")).to_have_text(f"Shot tab: {message}")
+    tab(page, "Shot")
+    page.locator("[data-field=ball_velocity_z]").get_by_text(message).wait_for(timeout=5000)
+    time.sleep(0.5)
+    assert sorted(p.name for p in (server.out / "runs").glob("*")) == before
+    set_number(page, "ball_velocity_z", -2.8)
+    expect(page.locator("[data-field=ball_velocity_z]").get_by_text(message)).to_have_count(0)
     meta = run_and_wait(page, server)
     spec = tennis.spec_from_dict(meta["inputs"])
     assert spec.swing == tennis.spec_from_dict({**FOREHAND, "mesh": "coarse"}).swing and spec.shot.mount == "hand"

@@ -12,17 +12,19 @@ fields are tennis.gui.swing_tab's.
 
 from __future__ import annotations
 
+import contextlib
 import dataclasses
 import math
 
-from nicegui import background_tasks, run, ui
+from nicegui import run, ui
 
 from tennis.analytic.rigid_racket import estimate
 from tennis.errors import SpecError
 from tennis.gui.racket_form import RacketForm
 from tennis.gui.swing_tab import DEFAULTS as SWING_DEFAULTS
 from tennis.gui.swing_tab import FIELD_OF as SWING_FIELD_OF
-from tennis.gui.swing_tab import SHOT_FRAMES, SWING_FIELDS, check_swing, is_swing, swing_table
+from tennis.gui.swing_tab import (AXES, SHOT_FRAMES, SWING_FIELDS, VECTORS, check_swing, components, is_swing,
+                                  swing_table, vector_field)
 from tennis.gui.scene import bed_point, bed_size, bed_svg, blank_source
 from tennis.presets.ball import OUTER_RADIUS
 from tennis.presets.strings import MOUNT_TENSION, PATTERNS, STRING_PRESETS
@@ -47,7 +49,8 @@ _SHOT = {f.name: f.default for f in dataclasses.fields(RacketShot)}
 _BALL = {f.name: f.default for f in dataclasses.fields(BallSpec)}
 #: tension units of the Strings tab and their factor to N
 TENSION_UNITS = {"N": 1.0, "kg": KG_TO_N, "lb": LB_TO_N}
-#: (tab, key, label, kind, choices or None); kind: "select", "number" or "text"
+#: (tab, key, label, kind, choices or None); kind: "select", "number", "text" or "component" (of the vector
+#: named in the last place: its x, y or z number field, shown in a row under the vector's label)
 FIELDS = (
     ("Racket", "mount", "mount", "select", MOUNTS),
     ("Racket", "racket", "racket preset (free, handle-clamped and hand mounts)", "select", RACKET_PRESET_NAMES),
@@ -72,8 +75,12 @@ FIELDS = (
     ("Shot", "spin", "inbound spin, + = topspin [rad/s]", "number", None),
     ("Shot", "at_x", "impact point x, across the bed [m]", "number", None),
     ("Shot", "at_y", "impact point y, towards the tip [m]", "number", None),
-    *(("Shot", key, label, kind, None) for key, label, kind in SWING_FIELDS),
+    *(f for key, label, kind in SWING_FIELDS for f in (
+        [("Shot", c, f"{a} {label[label.rindex('['):]}", "component", key) for a, c in zip(AXES, components(key))]
+        if kind == "vector" else [("Shot", key, label, kind, None)])),
 )
+#: a vector's label
+VECTOR_LABELS = {key: label[:label.rindex("[")].strip() for key, label, kind in SWING_FIELDS if kind == "vector"}
 #: the racket-frame shot's fields, which a swing sets itself
 RELATIVE_KEYS = ("speed", "angle", "tilt", "spin")
 TABS = ("Racket", "Strings", "Ball", "Shot")
@@ -146,7 +153,8 @@ def message_field(message: str, v: dict) -> str:
     head = message.split(" =")[0].split(":")[0].strip()
     lead = {f"racket.lead[{i}].{part}": f for i, fields in enumerate(lead_fields(v))
             for part, f in zip(("clock", "mass"), fields)}
-    return lead.get(head) or FIELD_OF.get(head, head)
+    field = lead.get(head) or FIELD_OF.get(head, head)
+    return vector_field(field, v) if field in VECTORS else field
 
 
 class Form(RacketForm):
@@ -175,21 +183,20 @@ class Form(RacketForm):
                 for k, e in self.inputs.items()}
 
     def build_tab(self, tab: str) -> None:
+        if tab == "Racket":
+            self.build_racket({key: (label, kind, choices) for t, key, label, kind, choices in FIELDS if t == tab})
+            return
+        row = None
         for t, key, label, kind, choices in FIELDS:
             if t != tab:
                 continue
-            with ui.element("div").props(f"data-field={key}"):
-                if kind == "select":
-                    e = ui.select(list(choices), value=DEFAULTS[key], label=label, on_change=self._changed)
-                elif kind == "text":
-                    e = ui.input(label=label, value=DEFAULTS[key], on_change=self._changed)
-                else:
-                    e = ui.number(label=label, value=DEFAULTS[key], on_change=self._changed)
-            self.boxes[key] = e.parent_slot.parent
-            e.without_auto_validation().props("bottom-slots").classes("w-96")  # the spec validates: validate()
-            self.inputs[key] = e
-            if key == "dampener_mass":
-                self.build_lead()
+            if kind == "component" and key == components(choices)[0]:  # a vector: its label, a row of x, y, z
+                with ui.element("div").props(f"data-field={choices}") as box:
+                    ui.label(VECTOR_LABELS[choices]).classes("text-caption text-grey-8")
+                    row = ui.row().classes("items-start no-wrap")
+                self.boxes[choices] = box
+            with row if kind == "component" else contextlib.nullcontext():
+                self.field(key, label, kind, choices)
         if tab == "Shot":
             self.show_frame_fields()
             ui.label("impact point: click on the string-bed (x across, y towards the tip)").classes("mt-4")
@@ -202,23 +209,21 @@ class Form(RacketForm):
                 self.bed_spinner = ui.spinner(size="2em").props("data-testid=bed-spinner")
                 self.bed_spinner.visible = False
             self.bed_label = ui.label("").props("data-testid=bed-figures")
-        if tab == "Racket":
-            self.pattern_label = ui.label("").props("data-testid=racket-pattern")
-            self.show_pattern()
-            ui.label("mass properties (unstrung frame and its extra masses; fitted when targets are given)"
-                     ).classes("text-bold mt-4")
-            self.props_table = ui.table(columns=[{"name": c, "label": c, "field": c} for c in ("quantity", "value", "unit")],
-                                        rows=[]).props("dense data-testid=props")
-            self.fit_label = ui.label("").props("data-testid=racket-fit")
-            background_tasks.create(self.update_properties(), name="racket properties")
-            with ui.row().classes("items-center mt-4"):
-                ui.button("modes", on_click=self.modes).props("data-testid=modes")
-                self.modes_spinner = ui.spinner(size="2em")
-                self.modes_spinner.visible = False
-            self.modes_label = ui.column().props("data-testid=mode-list")
-            self.pictures_label = ui.label("").props("data-testid=mode-pictures-note")
-            self.pictures_row = ui.row().props("data-testid=mode-pictures")
-            background_tasks.create(self.update_mode_pictures(), name="racket mode pictures")
+
+    def field(self, key: str, label: str, kind: str, choices) -> ui.element:
+        """One input of FIELDS, pre-filled with its default, in a box named by ``data-field``."""
+        with ui.element("div").props(f"data-field={key}") as box:
+            if kind == "select":
+                e = ui.select(list(choices), value=DEFAULTS[key], label=label, on_change=self._changed)
+            elif kind == "text":
+                e = ui.input(label=label, value=DEFAULTS[key], on_change=self._changed)
+            else:
+                e = ui.number(label=label, value=DEFAULTS[key], on_change=self._changed)
+        self.boxes[key] = box
+        # the spec validates (validate), not the input
+        e.without_auto_validation().props("bottom-slots").classes("w-28" if kind == "component" else "w-96")
+        self.inputs[key] = e
+        return e
 
     async def _changed(self, event) -> None:
         """A field changed (``event``: its ValueChangeEventArguments; a required argument, so that NiceGUI
@@ -257,7 +262,7 @@ class Form(RacketForm):
         for key in RELATIVE_KEYS:
             self.boxes[key].visible = not swing
         for key, *_ in SWING_FIELDS:
-            self.boxes[key].visible = swing
+            self.boxes[key].visible = swing  # a vector: its label and its row
 
     @staticmethod
     def _bed_half() -> tuple[float, float]:

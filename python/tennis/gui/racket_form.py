@@ -8,12 +8,13 @@ the lowest modes on demand, and pictures of the free racket's first mode of each
 from __future__ import annotations
 
 import asyncio
+import contextlib
 import time
 
 from nicegui import background_tasks, run, ui
 
 from tennis.errors import SpecError
-from tennis.gui.racket_tab import (LEAD_CLOCK, LEAD_MASS, check_racket, figures_key, fit_text, lead_fields, lead_values,
+from tennis.gui.racket_tab import (FRAME_FIELDS, LEAD_CLOCK, LEAD_MASS, TARGET_FIELDS, check_racket, figures_key, fit_text, lead_fields, lead_values,
                                    preset_values, property_rows, racket_figures, racket_table, racket_targets,
                                    refuse_unreached)
 from tennis.racket.modal import modal_analysis
@@ -30,6 +31,19 @@ PICTURED_MODES = 8
 NEW_STRIP = (12.0, 0.0)
 #: seconds a racket change waits before its pictures are drawn (a newer change within it wins)
 PICTURE_DELAY = 0.3
+
+#: the Racket tab's groups of fields (its lead strips: tennis.gui.racket_form)
+RACKET_GROUPS = {"Preset and frame": ("mount", "racket", *(key for key, *_ in FRAME_FIELDS)),
+                 "Lead tape, grip and dampener": ("grip_mass", "dampener_mass"),
+                 "Design by targets": tuple(key for key, *_ in TARGET_FIELDS)}
+
+
+@contextlib.contextmanager
+def group(title: str):
+    """A card with a title: one group of a tab's fields."""
+    with ui.card().classes("q-pa-md").props(f'data-group="{title}"'):
+        ui.label(title).classes("text-subtitle1 text-bold")
+        yield
 
 
 def racket_mode_pictures(table: dict) -> list[dict]:
@@ -51,6 +65,47 @@ class RacketForm:
     """The Racket tab's methods of the form; the form holds inputs, values(), validate(), general,
     props_table, fit_label, modes_label, modes_spinner, racket_cache, racket_asked, refilling,
     props_seconds, pictures_row, pictures_label, pictures_cache, pictures_asked and pictures_seconds."""
+
+    def build_racket(self, of: dict) -> None:
+        """The Racket tab in groups (RACKET_GROUPS; ``of``: field -> (label, kind, choices), the form's
+        FIELDS): preset and frame, lead tape, grip and dampener beside the mass properties and the targets,
+        the modes below."""
+        with ui.row().classes("items-start w-full"):
+            with ui.column():
+                with group("Preset and frame"):
+                    for key in RACKET_GROUPS["Preset and frame"]:
+                        self.field(key, *of[key])
+                    self.pattern_label = ui.label("").classes("w-96").props("data-testid=racket-pattern")
+                    self.show_pattern()
+                with group("Lead tape, grip and dampener"):
+                    self.build_lead()
+                    for key in RACKET_GROUPS["Lead tape, grip and dampener"]:
+                        self.field(key, *of[key])
+            with ui.column():
+                with group("Mass properties"):
+                    ui.label("the unstrung frame with its extra masses; fitted when targets are given").classes(
+                        "text-caption w-96")
+                    self.props_table = ui.table(columns=[{"name": c, "label": c, "field": c}
+                                                         for c in ("quantity", "value", "unit")],
+                                                rows=[]).props("dense data-testid=props")
+                with group("Design by targets"):
+                    ui.label("give any targets: the frame's part masses, butt cap and bumper (and its stiffness "
+                             "for a frequency) are fitted to them; the lead, grip and dampener stay").classes(
+                        "text-caption w-96")
+                    for key in RACKET_GROUPS["Design by targets"]:
+                        self.field(key, *of[key])
+                    self.fit_label = ui.label("").classes("w-96").props("data-testid=racket-fit")
+        background_tasks.create(self.update_properties(), name="racket properties")
+        with group("Modes"):
+            with ui.row().classes("items-center"):
+                ui.button("modes", on_click=self.modes).props("data-testid=modes")
+                ui.label("the lowest modes of each mount (some seconds)")
+                self.modes_spinner = ui.spinner(size="2em")
+                self.modes_spinner.visible = False
+            self.modes_label = ui.column().props("data-testid=mode-list")
+            self.pictures_label = ui.label("").props("data-testid=mode-pictures-note")
+            self.pictures_row = ui.row().props("data-testid=mode-pictures")
+        background_tasks.create(self.update_mode_pictures(), name="racket mode pictures")
 
     def build_lead(self) -> None:
         """The lead tape strip rows (the preset's, refilled with it) and the button that adds one."""

@@ -23,32 +23,49 @@ from tennis.spec.racket_shot import MOVING_MOUNTS
 #: how the Shot tab gives the shot
 SHOT_FRAMES = ("racket frame", "court-frame swing")
 SWING = SHOT_FRAMES[1]
-#: (form key, label, kind) of the swing's fields (the Swing table's names; vectors as "x,y,z" text)
+#: (form key, label, kind) of the swing's fields (the Swing table's names); a "vector" is three number
+#: fields, f"{key}_x", f"{key}_y", f"{key}_z" (``components``), its label's unit in each
 SWING_FIELDS = (
-    ("racket_velocity", "swing: racket centre-of-mass velocity vx,vy,vz [m/s]", "text"),
-    ("racket_angular_velocity", "swing: racket angular velocity wx,wy,wz [rad/s]", "text"),
+    ("racket_velocity", "swing: racket centre-of-mass velocity, court frame [m/s]", "vector"),
+    ("racket_angular_velocity", "swing: racket angular velocity, court frame [rad/s]", "vector"),
     ("face_angle", "swing: face tilt from vertical, + = closed [deg]", "number"),
     ("long_axis_angle", "swing: racket tip above the horizontal [deg]", "number"),
-    ("ball_velocity", "swing: ball velocity before impact vx,vy,vz [m/s]", "text"),
+    ("ball_velocity", "swing: ball velocity before impact, court frame [m/s]", "vector"),
     ("ball_topspin_rpm", "swing: ball topspin before impact [rpm]", "number"),
     ("ball_sidespin_rpm", "swing: ball sidespin before impact, + = counter-clockwise from above [rpm]", "number"),
-    ("flight_start", "flight: where the ball is struck x,y,z, court frame, net centre at 0 [m]", "text"),
+    ("flight_start", "flight: where the ball is struck, court frame, net centre at 0 [m]", "vector"),
 )
-_VECTORS = ("racket_velocity", "racket_angular_velocity", "ball_velocity")
+VECTORS = tuple(k for k, _, kind in SWING_FIELDS if kind == "vector")
+AXES = ("x", "y", "z")
 
 
-def _text(v) -> str:
-    return ",".join(f"{c:g}" for c in v)
+def components(key: str) -> tuple[str, str, str]:
+    """The form fields of the vector ``key``'s x, y and z."""
+    return tuple(f"{key}_{a}" for a in AXES)
+
+
+def vector(v: dict, key: str) -> list:
+    """The vector ``key`` of the fields ``v`` as typed (a list of three; None where a field is empty)."""
+    return [v.get(c) for c in components(key)]
 
 
 #: the fields' defaults: the demo's forehand, struck 0.5 m behind the baseline, 1.5 m up
 DEFAULTS = {"shot_frame": SHOT_FRAMES[0], "ball_sidespin_rpm": 0.0,
-            **{k: _text(v) if k in _VECTORS else v for k, v in FOREHAND_SWING.items()},
-            "flight_start": _text(FOREHAND_START)}
-#: a message's field -> the form's field that shows it
-FIELD_OF = {**{f"swing.{k}": k for k, *_ in SWING_FIELDS},
-            **{f: "flight_start" for f in ("flight.start", "flight.start.x", "flight.start.y", "flight.start.z")},
+            **{k: x for k, x in FOREHAND_SWING.items() if k not in VECTORS},
+            **{c: float(x) for k, xyz in {**FOREHAND_SWING, "flight_start": FOREHAND_START}.items() if k in VECTORS
+               for c, x in zip(components(k), xyz)}}
+#: a message's field -> the form's field that shows it (a vector: vector_field picks its component)
+FIELD_OF = {**{f"swing.{k}": k for k, *_ in SWING_FIELDS}, "flight.start": "flight_start",
+            **{f"flight.start.{a}": f"flight_start_{a}" for a in AXES},
             "swing.ball_topspin": "ball_topspin_rpm", "swing.ball_sidespin": "ball_sidespin_rpm"}
+
+
+def vector_field(key: str, v: dict) -> str:
+    """The component of the vector ``key`` of the fields ``v`` that shows a message on the whole vector: the
+    first that is not a number, else the largest in size (the one that takes it past its limit)."""
+    fields = components(key)
+    bad = [c for c in fields if not isinstance(v.get(c), (int, float)) or isinstance(v.get(c), bool)]
+    return bad[0] if bad else max(fields, key=lambda c: abs(v[c]))
 
 
 def is_swing(v: dict) -> bool:
@@ -57,17 +74,12 @@ def is_swing(v: dict) -> bool:
 
 def swing_table(v: dict) -> dict:
     """The ``swing`` table of a shot (tennis.spec.swing.swing_from_dict) of the fields ``v``."""
-    return {k: v[k] for k, *_ in SWING_FIELDS if k != "flight_start"}
+    return {k: vector(v, k) if k in VECTORS else v[k] for k, *_ in SWING_FIELDS if k != "flight_start"}
 
 
 def flight_start(v: dict) -> tuple[float, float, float]:
     """The checked flight start [m] of the fields ``v`` (FlightSpec's message for a bad one)."""
-    text = v.get("flight_start")
-    try:
-        start = [float(c) for c in str(text).split(",")]
-    except ValueError:
-        start = text
-    return FlightSpec(start=start).start
+    return FlightSpec(start=vector(v, "flight_start")).start
 
 
 def check_swing(v: dict) -> None:
