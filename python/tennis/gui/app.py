@@ -16,6 +16,7 @@ from nicegui import app, run, ui
 
 from tennis.gui.history import DOWNLOADS, History, new_id
 from tennis.gui.pages import TABS, Form
+from tennis.gui.racket_form import close_picture_pool
 from tennis.gui.racket_tab import racket_rows
 from tennis.gui.swing_tab import court_svg, flight_start, landing_text
 from tennis.gui.recorded import EXPORTS, NoExport, make_export
@@ -53,6 +54,7 @@ def create(out: str | Path, *, slots: int | None = None) -> tuple[History, Runne
     runner = Runner(history, slots=slots)
     app.timer(POLL_INTERVAL, runner.poll)
     app.on_shutdown(runner.shutdown)
+    app.on_shutdown(close_picture_pool)
 
     @app.get("/download/{run_id}/{name}")
     async def download(run_id: str, name: str):

@@ -2,14 +2,17 @@
 picked preset, the mass properties and the fit to targets (tennis.gui.racket_tab) computed in a
 worker process off the event loop, only the latest change's answer shown, the racket of a run,
 the lowest modes on demand, and pictures of the free racket's first mode of each kind
-(tennis.racket.mode_pictures), redrawn in a worker process when the racket changes.
+(tennis.racket.mode_pictures), redrawn when the racket changes in a worker process of their
+own (``picture_pool``), so that they never hold up the mass properties.
 """
 
 from __future__ import annotations
 
 import asyncio
 import contextlib
+import multiprocessing as mp
 import time
+from concurrent.futures import ProcessPoolExecutor
 
 from nicegui import background_tasks, run, ui
 
@@ -44,6 +47,22 @@ def group(title: str):
     with ui.card().classes("q-pa-md").props(f'data-group="{title}"'):
         ui.label(title).classes("text-subtitle1 text-bold")
         yield
+
+_PICTURES: list[ProcessPoolExecutor] = []
+
+
+def picture_pool() -> ProcessPoolExecutor:
+    """The one worker process that draws the mode pictures (some seconds each): apart from NiceGUI's pool,
+    so that the mass properties of the next change never wait behind a drawing."""
+    if not _PICTURES:
+        _PICTURES.append(ProcessPoolExecutor(max_workers=1, mp_context=mp.get_context("spawn")))
+    return _PICTURES[0]
+
+
+def close_picture_pool() -> None:
+    """Stop the pictures' worker (the server's shutdown): a waiting drawing is dropped."""
+    while _PICTURES:
+        _PICTURES.pop().shutdown(wait=False, cancel_futures=True)
 
 
 def racket_mode_pictures(table: dict) -> list[dict]:
@@ -209,7 +228,8 @@ class RacketForm:
         key = figures_key(figures["table"], {})
         if key not in self.pictures_cache:
             self.pictures_label.text = "drawing the modes ..."
-            pictures = await run.cpu_bound(racket_mode_pictures, figures["table"])
+            pictures = await asyncio.get_running_loop().run_in_executor(picture_pool(), racket_mode_pictures,
+                                                                        figures["table"])
             self.pictures_cache[key] = pictures
         if asked != self.pictures_asked:
             return
