@@ -198,8 +198,11 @@ def test_the_strings_gauge_is_its_own_field_and_reaches_the_bed(browser, server)
                                        cross_gauge=1.32))
     text = page.get_by_test_id("bed-figures").inner_text()
     assert f"stiffness {r['stiffness_n_per_mm']:.1f} N/mm, ping {r['ping_frequency_hz']:.0f} Hz" in text
+    expect(page.locator("[data-field=tension]")).to_contain_text("mains: tension per string [N]")
     set_select(page, "tension_unit", "lb")
     expect(page.locator("[data-field=tension] input")).to_have_value("65")  # 289 N in lbf, to 0.1
+    for field, family in (("tension", "mains"), ("cross_tension", "crosses")):  # the unit in the label
+        expect(page.locator(f"[data-field={field}]")).to_contain_text(f"{family}: tension per string [lb]")
     page.close()
 
 

@@ -137,8 +137,8 @@ def create(out: str | Path, *, slots: int | None = None) -> tuple[History, Runne
             with ui.tab_panel("Export"):
                 ui.label("the selected run (Results): its shot as TOML runs unchanged with `tennis run FILE`; "
                          "the ParaView series (a zip of impact.pvd and its VTU files), the animation and the "
-                         "LS-DYNA deck are made on the first click (some seconds)")
-                links = ui.column().props("data-testid=exports")
+                         "LS-DYNA deck are made on the first click (some seconds)").classes("w-full")
+                links = ui.column().classes("w-full").props("data-testid=exports")
 
         def refresh_history():
             runs = history.all()
@@ -157,7 +157,8 @@ def create(out: str | Path, *, slots: int | None = None) -> tuple[History, Runne
             estimate_label.text = form.estimate_text(inputs)
             run_id = new_id()
             start_xyz = flight_start(form.values()) if "swing" in inputs else None
-            label = (f"swing, ball {inputs['swing']['ball_velocity']} m/s at {inputs['at'][0]:g},{inputs['at'][1]:g} m"
+            ball = ",".join(f"{c:g}" for c in inputs["swing"]["ball_velocity"]) if start_xyz else ""
+            label = (f"swing, ball {ball} m/s at {inputs['at'][0]:g},{inputs['at'][1]:g} m"
                      if start_xyz else
                      f"{inputs['speed']:g} m/s {inputs['angle']:g} deg at {inputs['at'][0]:g},{inputs['at'][1]:g} m")
             history.create(run_id, label, inputs, racket_properties=racket_props, flight_start=start_xyz)

@@ -61,8 +61,8 @@ FIELDS = (
     ("Strings", "cross_string", "crosses: string preset", "select", tuple(STRING_PRESETS)),
     ("Strings", "gauge", f"mains: gauge [{STRING_RANGES['gauge'].unit}]", "number", None),
     ("Strings", "cross_gauge", f"crosses: gauge [{STRING_RANGES['gauge'].unit}]", "number", None),
-    ("Strings", "tension", "mains: tension per string", "number", None),
-    ("Strings", "cross_tension", "crosses: tension per string", "number", None),
+    ("Strings", "tension", "mains: tension per string [N]", "number", None),
+    ("Strings", "cross_tension", "crosses: tension per string [N]", "number", None),
     ("Strings", "tension_unit", "tension unit", "select", tuple(TENSION_UNITS)),
     ("Strings", "pattern", "pattern (mains x crosses)", "select", tuple(PATTERNS)),
     ("Ball", "variant", "ball variant", "select", VARIANTS),
@@ -315,10 +315,11 @@ class Form(RacketForm):
                 f"{ESTIMATE_BALL_COR * v_normal:.1f} m/s")
 
     def convert_tensions(self, old: str, new: str) -> None:
-        """Show both tensions in the ``new`` unit (to 0.1 of it)."""
+        """Show both tensions in the ``new`` unit (to 0.1 of it), the unit in their labels."""
         self.unit = new
         for key in ("tension", "cross_tension"):
             e = self.inputs[key]
+            e.props(f'label="{e.props["label"].rsplit("[", 1)[0]}[{new}]"')  # the unit in the label
             if isinstance(e.value, (int, float)):
                 e.value = round(e.value * TENSION_UNITS[old] / TENSION_UNITS[new], 1)
 
