@@ -235,3 +235,15 @@ def test_the_gauge_fields_are_the_presets_and_a_changed_gauge_is_the_specs():
     with pytest.raises(tennis.SpecError) as e:
         tennis.spec_from_dict(shot_inputs(values))
     assert str(e.value) == "gauge = 2.0: allowed [1, 1.5] mm" and message_field(str(e.value), values) == "gauge"
+
+
+def test_the_results_labels_are_words_with_the_key_tables_units():
+    from tennis.gui.scene import SUMMARY_ROWS
+    from tennis.results.keys import LABELS, SUMMARY_KEYS, label
+
+    assert set(LABELS) <= set(SUMMARY_KEYS) and SUMMARY_ROWS == tuple(LABELS)
+    assert label("rebound_angle_deg") == "Rebound angle [deg]"
+    assert label("handle_vibration.peak_acceleration_m_s2") == "Handle peak acceleration [m/s²]"
+    assert label("normal_cor") == "Normal COR"  # a ratio: no unit
+    assert label("steps") == "steps"  # no words given: the key itself
+    assert all("_" not in label(k) for k in LABELS)
