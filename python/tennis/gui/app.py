@@ -16,6 +16,7 @@ from nicegui import app, run, ui
 
 from tennis.gui.history import DOWNLOADS, History, new_id
 from tennis.gui.pages import TABS, Form
+from tennis.gui.racket_form import close_picture_pool
 from tennis.gui.racket_tab import racket_rows
 from tennis.gui.swing_tab import court_svg, flight_start, landing_text
 from tennis.gui.recorded import EXPORTS, NoExport, make_export
@@ -23,7 +24,7 @@ from tennis.gui.scene import SUMMARY_ROWS, draw, force_chart_options, frame_snap
 from tennis.gui.studies import Studies, csv_of
 from tennis.study.folder import StudyFolder
 from tennis.gui.worker import Runner
-from tennis.results.keys import SUMMARY_KEYS
+from tennis.results.keys import label
 from tennis.results.table import cell, value_at
 
 #: how often the page and the queue are brought up to date [s]
@@ -42,8 +43,7 @@ def _summary_rows(summaries: dict[str, dict]) -> list[dict]:
         values = {name: value_at(s, key) for name, s in summaries.items()}
         if all(v is None for v in values.values()):
             continue
-        k = SUMMARY_KEYS.get(key)
-        rows.append({"quantity": key, **{n: cell(v) for n, v in values.items()}, "unit": k.unit if k else ""})
+        rows.append({"quantity": label(key), **{n: cell(v) for n, v in values.items()}})
     return rows
 
 
@@ -54,6 +54,7 @@ def create(out: str | Path, *, slots: int | None = None) -> tuple[History, Runne
     runner = Runner(history, slots=slots)
     app.timer(POLL_INTERVAL, runner.poll)
     app.on_shutdown(runner.shutdown)
+    app.on_shutdown(close_picture_pool)
 
     @app.get("/download/{run_id}/{name}")
     async def download(run_id: str, name: str):
@@ -108,20 +109,26 @@ def create(out: str | Path, *, slots: int | None = None) -> tuple[History, Runne
                     pick_b = ui.select({}, label="compare with", clearable=True, on_change=lambda: show()).classes(
                         "w-96").props("data-testid=pick-b")
                 diagnosis = ui.label("").classes("text-negative").props("data-testid=diagnosis")
-                table = ui.table(columns=[], rows=[]).props("dense data-testid=summary")
-                racket_table = ui.table(columns=[], rows=[]).props("dense data-testid=run-racket")
+                with ui.row().classes("items-start w-full no-wrap"):
+                    with ui.column():  # the numbers first, beside the 3-D view
+                        table = ui.table(columns=[], rows=[]).props("dense data-testid=summary")
+                        racket_table = ui.table(columns=[], rows=[]).props("dense data-testid=run-racket")
+                    with ui.column():
+                        ui.label("ball and strings, racket frame (drag to turn, scroll to zoom)").classes(
+                            "text-caption")
+                        view = ui.scene(width=560, height=400, grid=False, background_color="#ffffff").props(
+                            "data-testid=view")
+                        with ui.row().classes("items-center") as player:
+                            play = ui.button("play", on_click=lambda: toggle_play()).props("data-testid=play")
+                            slider = ui.slider(min=0, max=1, step=1, value=0,
+                                               on_change=lambda e: to_frame(e.value)).classes("w-64").props(
+                                "data-testid=time-slider")
+                            time_label = ui.label("").props("data-testid=time")
                 landing_label = ui.label("").props("data-testid=landing")
                 court = ui.html("", sanitize=False).props("data-testid=court")  # our own SVG
                 chart = ui.echart(force_chart_options({})).classes("w-full h-64").props("data-testid=chart")
                 deflection = ui.echart(force_chart_options({})).classes("w-full h-64").props(
                     "data-testid=deflection")
-                view = ui.scene(width=640, height=400, grid=False, background_color="#ffffff").props(
-                    "data-testid=view")
-                with ui.row().classes("items-center w-full") as player:
-                    play = ui.button("play", on_click=lambda: toggle_play()).props("data-testid=play")
-                    slider = ui.slider(min=0, max=1, step=1, value=0, on_change=lambda e: to_frame(e.value)).classes(
-                        "w-96").props("data-testid=time-slider")
-                    time_label = ui.label("").props("data-testid=time")
                 player.visible = False
                 player_timer = ui.timer(PLAY_INTERVAL, lambda: step(), active=False)
             with ui.tab_panel("Studies"):
@@ -130,8 +137,8 @@ def create(out: str | Path, *, slots: int | None = None) -> tuple[History, Runne
             with ui.tab_panel("Export"):
                 ui.label("the selected run (Results): its shot as TOML runs unchanged with `tennis run FILE`; "
                          "the ParaView series (a zip of impact.pvd and its VTU files), the animation and the "
-                         "LS-DYNA deck are made on the first click (some seconds)")
-                links = ui.column().props("data-testid=exports")
+                         "LS-DYNA deck are made on the first click (some seconds)").classes("w-full")
+                links = ui.column().classes("w-full").props("data-testid=exports")
 
         def refresh_history():
             runs = history.all()
@@ -150,7 +157,8 @@ def create(out: str | Path, *, slots: int | None = None) -> tuple[History, Runne
             estimate_label.text = form.estimate_text(inputs)
             run_id = new_id()
             start_xyz = flight_start(form.values()) if "swing" in inputs else None
-            label = (f"swing, ball {inputs['swing']['ball_velocity']} m/s at {inputs['at'][0]:g},{inputs['at'][1]:g} m"
+            ball = ",".join(f"{c:g}" for c in inputs["swing"]["ball_velocity"]) if start_xyz else ""
+            label = (f"swing, ball {ball} m/s at {inputs['at'][0]:g},{inputs['at'][1]:g} m"
                      if start_xyz else
                      f"{inputs['speed']:g} m/s {inputs['angle']:g} deg at {inputs['at'][0]:g},{inputs['at'][1]:g} m")
             history.create(run_id, label, inputs, racket_properties=racket_props, flight_start=start_xyz)
@@ -171,8 +179,7 @@ def create(out: str | Path, *, slots: int | None = None) -> tuple[History, Runne
             diagnosis.text = " ".join(f"{r[:6]}: {m['error']}" for r, m in metas.items() if m.get("error"))
             names = {r: f"{r[:6]}" for r in done}
             table.columns = [{"name": "quantity", "label": "quantity", "field": "quantity", "align": "left"},
-                             *({"name": names[r], "label": names[r], "field": names[r]} for r in done),
-                             {"name": "unit", "label": "unit", "field": "unit", "align": "left"}]
+                             *({"name": names[r], "label": names[r], "field": names[r]} for r in done)]
             table.rows = _summary_rows({names[r]: m["summary"] for r, m in done.items()})
             table.update()
             show_rackets(metas)
