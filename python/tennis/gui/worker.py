@@ -36,7 +36,7 @@ from tennis.gui.history import store_result
 from tennis.gui.recorded import RECORD_INTERVAL
 from tennis.gui.swing_tab import landing
 from tennis.study.interface import json_clean
-from tennis.scenes import run
+from tennis.scenes import racket, run
 from tennis.spec import spec_from_dict
 
 #: the least time between two progress messages of a run [s]
@@ -57,8 +57,6 @@ def diverging(inputs: dict):
     if not speed or inputs.get("speed") != float(speed):
         yield
         return
-    from tennis.scenes import racket
-
     launch = racket.launch
 
     def kicked(*args, **kwargs):
