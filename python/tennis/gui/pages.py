@@ -246,6 +246,8 @@ class Form(RacketForm):
             if sender is self.inputs.get(string) and gauge in self.inputs:
                 self.inputs[gauge].value = preset_gauge(sender.value)  # its on_change validates
         self.show_pattern()
+        if sender is self.inputs.get("mount") and getattr(self, "mount_note", None) is not None:
+            self.show_mount_note()
         self.validate()
         if any(sender is e for k, e in self.inputs.items() if k in RACKET_KEYS or k.startswith(LEAD_PREFIXES)):
             await self.racket_changed()

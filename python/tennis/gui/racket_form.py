@@ -94,6 +94,9 @@ class RacketForm:
                 with group("Preset and frame"):
                     for key in RACKET_GROUPS["Preset and frame"]:
                         self.field(key, *of[key])
+                    self.mount_note = ui.label("").classes("text-caption text-warning w-96").props(
+                        "data-testid=mount-note")
+                    self.show_mount_note()
                     self.pattern_label = ui.label("").classes("w-96").props("data-testid=racket-pattern")
                     self.show_pattern()
                 with group("Lead tape, grip and dampener"):
@@ -125,6 +128,14 @@ class RacketForm:
             self.pictures_label = ui.label("").props("data-testid=mode-pictures-note")
             self.pictures_row = ui.row().props("data-testid=mode-pictures")
         background_tasks.create(self.update_mode_pictures(), name="racket mode pictures")
+
+    def show_mount_note(self) -> None:
+        """Say, on a mount without the frame (head-clamped), that the tab's racket does not enter the run."""
+        mount = self.values().get("mount")
+        self.mount_note.text = ("" if mount in FRAME_MOUNTS else
+                                f"the {mount} mount holds the string-bed's frame rigid: this tab's racket "
+                                "(frame, lead, grip, dampener, targets) does not enter the run; pick the free, "
+                                "handle-clamped or hand mount to use it")
 
     def build_lead(self) -> None:
         """The lead tape strip rows (the preset's, refilled with it) and the button that adds one."""
