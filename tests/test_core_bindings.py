@@ -134,3 +134,15 @@ def test_relax_progress_can_stop_the_relaxation_and_its_errors_are_raised():
         raise KeyError("from the hook")
     with pytest.raises(KeyError, match="from the hook"):
         model.relax(node_x=x, progress=fails)
+
+
+def test_a_contact_dict_with_the_replaced_penalty_scale_is_refused_by_name():
+    mesh = _core.sphere_shell_mesh(2, [0.02, 0.03])
+    parts = [{"name": "core", "material": "rubber", "density": 1000.0, "ogden_mu": [1e6], "ogden_alpha": [2.0],
+              "bulk_modulus": 1e8}]
+    plane = {"nodes": mesh["outer_nodes"].astype(np.uint32), "friction": 0.3, "penalty_scale": 0.1,
+             "node_area": np.full(len(mesh["outer_nodes"]), 4e-4)}
+    with pytest.raises(ValueError, match=r"^key 'plane.penalty_scale' is no longer taken: give 'plane.stiffness' "
+                                         r"\[N/m\^3 per unit area\]$"):
+        _core.Model(node_x=mesh["node_x"], hex_nodes=mesh["hex_nodes"].astype(np.uint32),
+                    hex_part=np.zeros(len(mesh["hex_nodes"]), np.uint32), parts=parts, plane=plane)

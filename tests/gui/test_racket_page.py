@@ -101,8 +101,8 @@ def test_a_bad_target_is_marked_on_its_field_and_starts_no_run(browser, server):
 
 
 def test_the_tab_says_when_its_racket_does_not_enter_the_run(browser, server):
-    """The head-clamped mount (the default) holds the frame rigid: the tab says its racket is not used, and
-    the note goes once a frame mount is picked."""
+    """The head-clamped mount (the default) holds the frame rigid and the stringbed mount has none: the tab
+    says its racket is not used, and the note goes once a frame mount is picked."""
     page, _ = open_app(browser, server)
     tab(page, "Racket")
     note = page.get_by_test_id("mount-note")
@@ -111,8 +111,10 @@ def test_the_tab_says_when_its_racket_does_not_enter_the_run(browser, server):
                               "handle-clamped or hand mount to use it")
     set_select(page, "mount", "free")
     expect(note).to_have_text("")
-    set_select(page, "mount", "head-clamped")
-    expect(note).to_contain_text("does not enter the run")
+    set_select(page, "mount", "stringbed")
+    expect(note).to_have_text("the stringbed mount holds the strings' ends, with no frame: this tab's racket "
+                              "(frame, lead, grip, dampener, targets) does not enter the run; pick the free, "
+                              "handle-clamped or hand mount to use it")
     page.close()
 
 

@@ -75,7 +75,7 @@ pub static RANGES: &[Range] = &[
     range("run.separation_time", -INF, true, INF, true, "s", Some(2e-4), "stop once contact has been lost for this long (<= 0: never)"),
     range("run.dt_collapse_ratio", 0.0, true, 1.0, true, "(fraction of the first step)", Some(1e-3), "stop when the step falls below this fraction of the first"),
     range("run.dt_growth", 0.0, false, INF, true, "(fraction of the previous step)", Some(0.01), "largest rise of the step from one increment to the next"),
-    range("run.contact_step_ratio", 0.0, true, 1.0, false, "(fraction of the ball-string penalty's step)", Some(1.0), "longest step near the strings, as a fraction of the step the penalty is tied to"),
+    range("run.contact_step_ratio", 0.0, true, 1.0, false, "(fraction of the ball-string penalty's step)", Some(1.0), "longest step near the strings, as a fraction of the ball-string penalty's own step"),
     range("relax.tolerance", 0.0, true, INF, true, "(residual force / applied load)", Some(1e-5), "converged below this residual ratio"),
     range("relax.max_steps", 1.0, false, INF, true, "(steps)", Some(200_000.0), "most relaxation steps"),
     range("relax.dt_scale", 0.0, true, 1.0, false, "(fraction of the stable step)", Some(0.5), "fraction of the stable element step taken"),
@@ -146,8 +146,8 @@ pub struct RunOptions {
     pub dt_collapse_ratio: f64,
     /// Largest rise of the step from one increment to the next [-] (`solver::step_growth`).
     pub dt_growth: f64,
-    /// Longest step while the ball is near the strings, as a fraction of the step
-    /// the ball–string stiffness is tied to [-] (see `solver::step_growth`).
+    /// Longest step while the ball is near the strings, as a fraction of the
+    /// ball–string penalty's own step [-] (`BallStringContact::penalty_step`).
     pub contact_step_ratio: f64,
 }
 

@@ -197,9 +197,9 @@ fn watchdog_stops_an_unstable_run() {
 }
 
 /// The contact state every path starts from is State::start's: the ball–string
-/// penalty's step from its stiffness per length, the plane's stiffness per area,
-/// both compiled with the model and the same whatever the path or the step; and
-/// neither the run nor the relaxation changes them.
+/// penalty's step from its stiffness per length, the plane's stiffness per area
+/// (bookkeeping: both are compiled with the model, so this checks that every path
+/// reads them from there); and neither the run nor the relaxation changes them.
 #[test]
 fn runs_relaxations_and_evaluations_start_from_state_start() {
     use fe_core::fixtures::StringGridFixture;
@@ -293,6 +293,8 @@ fn energy_growth_names_the_fastest_node() {
     let fx = BallFixture { cells: 4, ..Default::default() };
     let (model, x) = inflated(&fx);
     let mut st = launch(&model, x, Vec3::new(0.0, 0.0, -1.0), Vec3::zeros());
+    // 2 m/s on one node against its body: a kick the contact and the elements absorb without
+    // growth at 0.5 m/s (the plane's stiffness is per area) still grows the energy at once
     st.node_v[17] += Vec3::new(0.0, 0.0, 2.0);
     // any growth at all trips it
     let err = run(&model, &mut st, &RunOptions { energy_growth_limit: 1e-12, ..Default::default() }).unwrap_err();

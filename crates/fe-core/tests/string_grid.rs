@@ -83,9 +83,11 @@ fn half_the_step_leaves_the_contact_compliance_as_it_was() {
     assert!((a.2 - b.2).norm() < 5e-3 * a.2.norm(), "leaving velocity {:?} against {:?}", a.2, b.2);
 }
 
-/// The ball–string penalty is the string's per unit length: a ball of twice the cells
-/// (a quarter of the node mass, a shorter stable step) meets the same stiffness per
-/// string and the same penalty step, which the old k = s·m/Δt₀² did not give.
+/// The ball–string penalty's coefficients are the string's: a ball of twice the cells
+/// (a quarter of the node mass, a shorter stable step) compiles the same stiffness per
+/// length and the same penalty step, which the old k = s·m/Δt₀² did not give. (The
+/// capsule pass still gives each ball node κ·ℓ, so its force per length of string
+/// grows with the ball's node density: this checks the coefficients, not that.)
 #[test]
 fn the_contact_stiffness_does_not_follow_the_ball_mesh() {
     let compiled = |cells: usize| {

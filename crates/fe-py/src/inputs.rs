@@ -105,6 +105,7 @@ fn cables_from(d: &Bound<'_, PyDict>) -> PyResult<CableInput> {
 }
 
 fn ball_string_from(d: &Bound<'_, PyDict>) -> PyResult<BallStringInput> {
+    replaced_penalty_scale(d, "ball_string", "N/m^2 per unit length of string")?;
     let nodes: PyReadonlyArray1<u32> = get(d, "ball_nodes")?;
     let faces: PyReadonlyArray2<u32> = get(d, "ball_faces")?;
     Ok(BallStringInput {
@@ -191,7 +192,17 @@ fn gas_from(g: &Bound<'_, PyDict>) -> PyResult<GasInput> {
     })
 }
 
+/// Refuse the key `penalty_scale` of a contact whose stiffness is now physical, naming the key
+/// that replaced it and its unit.
+fn replaced_penalty_scale(d: &Bound<'_, PyDict>, contact: &str, unit: &str) -> PyResult<()> {
+    if d.contains("penalty_scale")? {
+        return Err(PyValueError::new_err(format!("key '{contact}.penalty_scale' is no longer taken: give '{contact}.stiffness' [{unit}]")));
+    }
+    Ok(())
+}
+
 fn plane_from(p: &Bound<'_, PyDict>) -> PyResult<PlaneInput> {
+    replaced_penalty_scale(p, "plane", "N/m^3 per unit area")?;
     let nodes: PyReadonlyArray1<u32> = get(p, "nodes")?;
     let area: PyReadonlyArray1<f64> = get(p, "node_area")?;
     let o: [f64; 3] = get_or(p, "origin", PlaneInput::DEFAULT_ORIGIN)?;

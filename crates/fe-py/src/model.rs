@@ -311,8 +311,8 @@ impl Model {
     /// the frame nodes' velocities follow from it. frame_state: the ``frame_state`` dict of an
     /// earlier run, to go on from it (node_x must then hold the frame nodes at their positions at
     /// the start of that run: their body offsets are taken from them). contact_step_ratio: the
-    /// longest step while the ball is near the strings, as a fraction (0, 1] of the step the
-    /// ball-string penalty is tied to. record_interval [s]: record the deformed state every
+    /// longest step while the ball is near the strings, as a fraction (0, 1] of the
+    /// ball-string penalty's own step. record_interval [s]: record the deformed state every
     /// interval into the dict's ``states`` (see `outputs::states_dict`); refused (ValueError)
     /// below the first time step or when the frames would take more than the budget
     /// (``run.record_budget``).

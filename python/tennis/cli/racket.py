@@ -75,8 +75,8 @@ def register(sub) -> None:
                         "for the handle vibration's frequency and decay (frame mounts; 0 = none), "
                         f"default {RacketShot.vibration_time:g}")
     q.add_argument("--contact-step-ratio", type=float, default=RacketShot.contact_step_ratio,
-                   help="longest step while the ball is near the strings, as a fraction of the step the ball-string "
-                        f"penalty is tied to, {R['contact_step_ratio'].allowed}, default {RacketShot.contact_step_ratio:g}; "
+                   help="longest step while the ball is near the strings, as a fraction of the ball-string "
+                        f"penalty's own step, {R['contact_step_ratio'].allowed}, default {RacketShot.contact_step_ratio:g}; "
                         "smaller resolves stick and slip more finely (more steps)")
     q.add_argument("--speed", type=float, default=None,
                    help=f"inbound speed, {R['speed'].allowed}, default {RacketShot.speed:g}")

@@ -26,6 +26,9 @@ from tennis.racket.report import racket_report
 from tennis.spec.racket import racket_from_dict, racket_preset
 from tennis.spec.racket_shot import FRAME_MOUNTS
 
+#: what each mount without the frame holds, as the Racket tab's note says it
+MOUNT_HOLDS = {"head-clamped": "holds the string-bed's frame rigid", "stringbed": "holds the strings' ends, with no frame"}
+
 #: the modes listed per mount on the Racket tab
 MODE_COUNT = 4
 #: the free racket's modes searched for the first of each kind drawn (bending, in-plane bending, hoop, torsion)
@@ -130,12 +133,14 @@ class RacketForm:
         background_tasks.create(self.update_mode_pictures(), name="racket mode pictures")
 
     def show_mount_note(self) -> None:
-        """Say, on a mount without the frame (head-clamped), that the tab's racket does not enter the run."""
+        """Say, on a mount without the frame (head-clamped, stringbed), that the tab's racket does not enter
+        the run."""
         mount = self.values().get("mount")
-        self.mount_note.text = ("" if mount in FRAME_MOUNTS else
-                                f"the {mount} mount holds the string-bed's frame rigid: this tab's racket "
-                                "(frame, lead, grip, dampener, targets) does not enter the run; pick the free, "
-                                "handle-clamped or hand mount to use it")
+        held = MOUNT_HOLDS.get(mount)
+        self.mount_note.text = ("" if held is None else
+                                f"the {mount} mount {held}: this tab's racket (frame, lead, grip, dampener, "
+                                "targets) does not enter the run; pick the free, handle-clamped or hand mount "
+                                "to use it")
 
     def build_lead(self) -> None:
         """The lead tape strip rows (the preset's, refilled with it) and the button that adds one."""

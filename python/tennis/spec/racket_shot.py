@@ -96,7 +96,7 @@ class RacketShot:
     how long the strung frame runs on alone after the ball has left [s], 0..0.2, for the
     handle vibration's frequency and decay (frame mounts; 0 = no ring-down: only the
     in-contact vibration figures are reported); contact_step_ratio: the longest step while the
-    ball is near the strings, as a fraction of the step the ball-string penalty is tied to [-],
+    ball is near the strings, as a fraction of the ball-string penalty's own step [-],
     (0, 1] (1 = that step; smaller resolves the contacts' stick and slip more finely, at the cost
     of more steps: docs/stringbed.md); ball: BallSpec.
     """

@@ -96,7 +96,7 @@ impl PlaneContact {
     }
 
     /// Longest step [s] the penalty springs allow on nodes of mass `node_mass` [kg]:
-    /// ½·min √(mᵢ/kᵢ), a spring frequency of at most half the step's limit 2/Δt, the
+    /// ½·min √(mᵢ/kᵢ): ω·Δt ≤ ½, a quarter of the central-difference limit 2, the
     /// margin a spring of a quarter of m/Δt² had.
     pub fn stable_step(&self, node_mass: &[f64]) -> f64 {
         self.nodes.iter().zip(&self.stiffness).map(|(&i, k)| 0.5 * (node_mass[i as usize] / k).sqrt()).fold(f64::INFINITY, f64::min)
@@ -211,8 +211,7 @@ mod tests {
     }
 
     /// A node of area A pressed by a pressure p sinks p/κ, whatever its area: the
-    /// compliance is the contact's, not the mesh's; and the step limit is half the
-    /// spring's 2/ω.
+    /// compliance is the contact's, not the mesh's; and the step limit gives ω·Δt = ½.
     #[test]
     fn penetration_under_a_pressure_does_not_depend_on_the_node_area() {
         let kappa = crate::options::default_of("plane.stiffness");

@@ -242,7 +242,8 @@ impl<'m> Stepper<'m> {
         update_energy(model, state, &totals, &acc, 0.0, true);
         state.energy.kinetic = node_kinetic(model, state, &forces, 0.0);
         let recorder = Recorder::start(model, state, &buffers, opts.output_interval);
-        let dt_first = opts.dt_scale * totals.dt_element;
+        let plane_step = model.plane.as_ref().map_or(f64::INFINITY, |p| p.stable_step(&model.node_mass));
+        let dt_first = (opts.dt_scale * totals.dt_element).min(plane_step);
         // the caller refuses an interval below the step or over the budget up front
         // (`states::check`); here the buffers are only kept within the budget
         let states = opts.record_interval.map_or_else(States::default, |interval| States::new(model, state.time, interval, crate::states::frames_within_budget(model, opts, state.time)));
@@ -250,7 +251,7 @@ impl<'m> Stepper<'m> {
             model,
             opts: *opts,
             dt_first,
-            plane_step: model.plane.as_ref().map_or(f64::INFINITY, |p| p.stable_step(&model.node_mass)),
+            plane_step,
             buffers,
             forces,
             totals,

@@ -11,10 +11,12 @@
 //! (stick and slip, keyed by the contact so it survives from step to step). The
 //! stiffness is per unit length of string, κ [N/m²] (`ball_string.stiffness` in
 //! the options table): k = κ·ℓ with ℓ the string's mean element length, for a ball
-//! node on a string (pass 1) and shared among the points of an element (pass 2). A
-//! string pressed into the felt then gives the same force per length whatever the
-//! ball's mesh or the step (a stiffness from the nodal mass and the step, s·m/Δt²,
-//! grew as the ball was refined). The step near the strings stays within the
+//! node on a string (pass 1) and shared among the points of an element (pass 2). No
+//! step enters it (a stiffness from the nodal mass and the step, s·m/Δt², grew as the
+//! ball was refined), and pass 2's force per length of string does not depend on the
+//! ball's mesh; pass 1 gives each ball node κ·ℓ, so its force per length still grows
+//! with the ball's node density (ℓ over the node spacing: about 1.3 on the default
+//! ball, 2.2 on the fine one). The step near the strings stays within the
 //! penalty's own, [`BallStringContact::penalty_step`]. This module holds the
 //! inputs, the candidate lists (one broad phase for both passes) and the forces'
 //! entry point; docs/notes/2026-12-19-ball-string-contact.md has the measurements
