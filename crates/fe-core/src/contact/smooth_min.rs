@@ -106,13 +106,7 @@ mod tests {
     /// width's edge.
     #[test]
     fn reading_in_place_gives_the_slices_bits() {
-        let mut seed = 0x853c_49e6_748f_ea9b_u64;
-        let mut unit = move || {
-            seed ^= seed << 13;
-            seed ^= seed >> 7;
-            seed ^= seed << 17;
-            (seed >> 11) as f64 / (1u64 << 53) as f64
-        };
+        let mut unit = crate::contact::surface::tests::uniform(0x853c_49e6_748f_ea9b_u64);
         for n in 1..40_000 {
             let w = 1e-4 * (0.5 + unit());
             let pairs: Vec<(u32, f64)> = (0..1 + n % 9)

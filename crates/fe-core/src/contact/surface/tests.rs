@@ -1,7 +1,8 @@
 use super::*;
 
-/// Uniform numbers in [0, 1) from a xorshift generator seeded with `seed`.
-fn uniform(mut seed: u64) -> impl FnMut() -> f64 {
+/// Uniform numbers in [0, 1) from a xorshift generator seeded with `seed` (the
+/// contact tests' random points and distances).
+pub(crate) fn uniform(mut seed: u64) -> impl FnMut() -> f64 {
     move || {
         seed ^= seed << 13;
         seed ^= seed >> 7;

@@ -1,15 +1,6 @@
 use super::*;
+use crate::contact::surface::tests::uniform;
 use crate::contact::surface::{closest_on_face, face_triangles};
-
-/// Uniform numbers in [0, 1) from a xorshift generator seeded with `seed`.
-fn uniform(mut seed: u64) -> impl FnMut() -> f64 {
-    move || {
-        seed ^= seed << 13;
-        seed ^= seed >> 7;
-        seed ^= seed << 17;
-        (seed >> 11) as f64 / (1u64 << 53) as f64
-    }
-}
 
 fn vec_bits(v: Vec3) -> [u64; 3] {
     [v.x.to_bits(), v.y.to_bits(), v.z.to_bits()]
