@@ -69,6 +69,19 @@ def coarse_shot(page, **fields):
         set_number(page, k, v)
 
 
+def assert_refused(page, server, tab_name, field, message):
+    """Run with a bad value on ``tab_name``'s ``field``: the Run tab names the tab with ``message``, the field
+    shows it, and no run starts."""
+    before = sorted(p.name for p in (server.out / "runs").iterdir())
+    tab(page, "Run")
+    page.get_by_test_id("run").click()
+    expect(page.get_by_test_id("form-error")).to_have_text(f"{tab_name} tab: {message}")
+    tab(page, tab_name)
+    page.locator(f"[data-field={field}]").get_by_text(message).wait_for(timeout=5000)
+    time.sleep(0.5)
+    assert sorted(p.name for p in (server.out / "runs").iterdir()) == before
+
+
 def run_and_wait(page, server):
     before = {p.parent.name for p in (server.out / "runs").glob("*/meta.json")}
     tab(page, "Run")
@@ -130,14 +143,7 @@ def test_a_bad_value_is_marked_on_its_field_and_starts_no_run(browser, server):
             ("Strings", "tension", 1000, "tension = 1000.0: allowed [50, 450] N", 289)):
         tab(page, tab_name)
         set_number(page, field, value)
-        before = sorted(p.name for p in (server.out / "runs").iterdir())
-        tab(page, "Run")
-        page.get_by_test_id("run").click()
-        expect(page.get_by_test_id("form-error")).to_have_text(f"{tab_name} tab: {message}")
-        tab(page, tab_name)
-        page.locator(f"[data-field={field}]").get_by_text(message).wait_for(timeout=5000)
-        time.sleep(0.5)
-        assert sorted(p.name for p in (server.out / "runs").iterdir()) == before
+        assert_refused(page, server, tab_name, field, message)
         set_number(page, field, good)
     page.close()
 

@@ -15,7 +15,7 @@ except ImportError:  # the browser fixture skips (fails in CI) and says how to g
 
 import tennis
 
-from .test_app import coarse_shot, open_app, run_and_wait, set_number, set_select, shown_value, tab
+from .test_app import assert_refused, coarse_shot, open_app, run_and_wait, set_number, set_select, shown_value, tab
 
 pytestmark = pytest.mark.gui
 
@@ -88,15 +88,7 @@ def test_a_bad_target_is_marked_on_its_field_and_starts_no_run(browser, server):
     tab(page, "Racket")
     set_select(page, "mount", "free")
     set_number(page, "target_mass", 5000)
-    before = sorted(p.name for p in (server.out / "runs").iterdir())
-    tab(page, "Run")
-    page.get_by_test_id("run").click()
-    message = "target.mass = 5000.0: allowed [100, 800] g"
-    expect(page.get_by_test_id("form-error")).to_have_text(f"Racket tab: {message}")
-    tab(page, "Racket")
-    page.locator("[data-field=target_mass]").get_by_text(message).wait_for(timeout=5000)
-    time.sleep(0.5)
-    assert sorted(p.name for p in (server.out / "runs").iterdir()) == before
+    assert_refused(page, server, "Racket", "target_mass", "target.mass = 5000.0: allowed [100, 800] g")
     page.close()
 
 

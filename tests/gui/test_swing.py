@@ -6,7 +6,6 @@ from __future__ import annotations
 
 import os
 import re
-import time
 
 import pytest
 
@@ -81,7 +80,7 @@ def test_a_swing_run_from_the_page_shows_where_tennis_flight_lands_it(browser, s
     from tennis.flight import fly
     from tennis.spec.flight import FlightSpec
 
-    from .test_app import open_app, run_and_wait, set_number, set_select, tab
+    from .test_app import assert_refused, open_app, run_and_wait, set_number, set_select, tab
 
     page, _ = open_app(browser, server)
     tab(page, "Ball")
@@ -96,15 +95,8 @@ def test_a_swing_run_from_the_page_shows_where_tennis_flight_lands_it(browser, s
     expect(page.locator("[data-field=ball_velocity]")).to_contain_text("swing: ball velocity before impact, court frame")
     # a bad z component: the spec's message on that field, and no run starts
     set_number(page, "ball_velocity_z", 70)
-    before = sorted(p.name for p in (server.out / "runs").glob("*"))
-    tab(page, "Run")
-    page.get_by_test_id("run").click()
     message = "swing.ball_velocity = [-19.8, 0.0, 70.0]: allowed magnitude <= 60 m/s"
-    expect(page.get_by_test_id("form-error")).to_have_text(f"Shot tab: {message}")
-    tab(page, "Shot")
-    page.locator("[data-field=ball_velocity_z]").get_by_text(message).wait_for(timeout=5000)
-    time.sleep(0.5)
-    assert sorted(p.name for p in (server.out / "runs").glob("*")) == before
+    assert_refused(page, server, "Shot", "ball_velocity_z", message)
     set_number(page, "ball_velocity_z", -2.8)
     expect(page.locator("[data-field=ball_velocity_z]").get_by_text(message)).to_have_count(0)
     meta = run_and_wait(page, server)
