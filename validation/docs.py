@@ -212,7 +212,28 @@ def stringbed_runs(res: dict) -> str:
             f"energy error {percent_span([r['energy_error'] for r in rows])}, "
             f"{min(r['steps'] for r in rows)}-{max(r['steps'] for r in rows)} steps "
             f"(median {statistics.median(r['steps'] for r in rows):.0f}); the contact's net work is a median "
-            f"{100 * statistics.median(work):.2f} % of the initial energy, at most {100 * max(work):.1f} %.")
+            f"{100 * statistics.median(work):.2f} % of the initial energy, at most {100 * max(work):.1f} %. "
+            + _rules_sentence(rows))
+
+
+#: contact_rules entries -> how the page names them
+RULE_NAMES = {"felt_folded": "felt folded over a string", "behind_string": "a node behind its string",
+              "past_axis": "a node past the string's axis", "refused_open": "an opening refused",
+              "past_depth": "past the depth limit"}
+
+
+def _rules_sentence(rows: list[dict]) -> str:
+    """Which of the runs a rule of the ball-string contact decided a contact in
+    (summary ``contact_rules``), and how often, summed over the runs."""
+    acted = [r for r in rows if r["contact_rule_events"] > 0]
+    if not acted:
+        return "No rule of the contact decided a contact in any run."
+    totals = {k: sum(r["contact_rules"][k] for r in rows) for k in RULE_NAMES}
+    parts = ", ".join(f"{RULE_NAMES[k]} {v}" for k, v in totals.items() if v)
+    none = [RULE_NAMES[k] for k, v in totals.items() if not v]
+    return (f"A rule of the contact decided a contact in {len(acted)} of {len(rows)} runs, at most "
+            f"{max(r['contact_rule_events'] for r in acted)} node or point evaluations (a node or string "
+            f"point, a step) in one; over all runs: {parts}" + (f"; none: {', '.join(none)}." if none else "."))
 
 
 def _count(flags) -> str:

@@ -39,7 +39,7 @@ def test_the_docs_snapshot_holds_the_golden_figures():
         "plate_5", "plate_30", "head_clamped_centre", "head_clamped_off_centre", "free_racket"]
     for name, row in linked.items():
         golden = STORED[name]["summary"]
-        for key, value in (row or {}).items():
+        for key, value in goldens.flatten(row or {}).items():
             if key != "wall_time_s":
                 have = golden[key if key in golden else key.replace("estimate_", "estimate.", 1)]
                 assert goldens.close(have, value), (

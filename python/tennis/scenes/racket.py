@@ -216,6 +216,8 @@ def summarise(spec: RacketShot, h: dict, impact: Assembly, ball: InflatedBall, *
         "inflated_diameter_mm": ball.inflated_diameter * 1e3,
         "settled_tension_error": bed.tension_error,
         "broad_phase_builds": int(h["broad_phase_builds"]),
+        "contact_rule_events": int(sum(h["ball_string_rules"].values())),
+        "contact_rules": {k: int(v) for k, v in h["ball_string_rules"].items()},
         "inbound": {"speed": spec.speed, "angle_deg": spec.angle, "tilt_deg": spec.tilt, "spin": spec.spin,
                     "at": list(spec.at), "mount": spec.mount, "tension_n": spec.stringbed.tension,
                     **({"cross_tension_n": spec.stringbed.family_tension("cross"), "string": spec.string,

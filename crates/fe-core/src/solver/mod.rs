@@ -76,6 +76,9 @@ pub struct RunOutput {
     /// Penalty energy of the ball–string contacts that opened already pressed
     /// [J] (`BallStringState::opened`), over the run.
     pub ball_string_opened: f64,
+    /// How often the ball–string contact's rules decided a contact, over the run
+    /// (`contact::ball_string::RuleEvents`).
+    pub ball_string_rules: crate::contact::ball_string::RuleEvents,
 }
 
 impl RunOutput {
@@ -218,6 +221,8 @@ struct Stepper<'m> {
     clock: [f64; 5],
     /// `BallStringState::released` and `opened` at the start [J].
     released_start: (f64, f64),
+    /// `BallStringState::rules` at the start.
+    rules_start: crate::contact::ball_string::RuleEvents,
 }
 
 impl<'m> Stepper<'m> {
@@ -267,6 +272,7 @@ impl<'m> Stepper<'m> {
             elapsed_prev: 0.0,
             clock: [0.0; 5],
             released_start: state.ball_string.as_ref().map_or((0.0, 0.0), |s| (s.released, s.opened)),
+            rules_start: state.ball_string.as_ref().map_or_else(Default::default, |s| s.rules),
         })
     }
 
@@ -386,6 +392,7 @@ impl<'m> Stepper<'m> {
             states: self.states,
             ball_string_released: state.ball_string.as_ref().map_or(0.0, |s| s.released) - self.released_start.0,
             ball_string_opened: state.ball_string.as_ref().map_or(0.0, |s| s.opened) - self.released_start.1,
+            ball_string_rules: state.ball_string.as_ref().map_or_else(Default::default, |s| s.rules.since(&self.rules_start)),
         }
     }
 }

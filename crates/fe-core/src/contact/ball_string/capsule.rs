@@ -76,6 +76,7 @@ pub(super) fn capsule_forces(
             let towards = if closest.1 > 0.0 { d / closest.1 } else { old.map_or(-outward, |o| o.normal) };
             if old.is_some_and(|o| towards.dot(&o.normal) < 0.0) {
                 // past the string's axis, pressed back the way it came: the closest segment alone
+                st.rules.past_axis += 1;
                 directions.push((closest, -towards));
                 shares.push(1.0);
                 (-closest.1 - r, -towards)
@@ -100,6 +101,7 @@ pub(super) fn capsule_forces(
         // a push out of the ball by more than half means the node lies behind the
         // string, where a contact only hooks the ball on it; dropping it stores no energy
         if n.dot(&outward) > BEHIND_STRING * length {
+            st.rules.behind_string += 1;
             continue;
         }
         let k = bs.node_stiffness[i];
@@ -139,6 +141,33 @@ mod tests {
     use crate::contact::ball_string::rebuild;
     use crate::contact::surface::quad_area;
     use crate::fixtures::{BallFixture, StringGridFixture};
+
+    /// A ball node inside a capsule but on the string's far side from the ball's
+    /// centre (the string inside the ball) is not pushed, and the drop is counted.
+    #[test]
+    fn a_node_behind_its_string_is_not_pushed_and_is_counted() {
+        let ball = BallFixture { cells: 4, prony_scale: 4.0, ..Default::default() };
+        let (model, _, st) = StringGridFixture { ball, ..Default::default() }.launched(20.0, 0.0, 0.0);
+        let (cables, bs) = (model.cables.as_ref().unwrap(), model.ball_string.as_ref().unwrap());
+        let mut x = st.node_x.clone();
+        let i = bs.ball_nodes.iter().map(|&n| n as usize).min_by(|&a, &b| x[a].z.total_cmp(&x[b].z)).unwrap();
+        let distance = |e: usize, x: &[Vec3]| {
+            let [a, b] = cables.cable_nodes[e].map(|n| x[n as usize]);
+            (x[i] - (a + (b - a) * point_segment(x[i], a, b))).norm()
+        };
+        let e = (0..cables.element_count()).min_by(|&p, &q| distance(p, &x).total_cmp(&distance(q, &x))).unwrap();
+        let [a, b] = cables.cable_nodes[e].map(|n| x[n as usize]);
+        let up = ((b - a).cross(&Vec3::z())).cross(&(b - a)).normalize();
+        // the lowest node, 0.2 mm inside the capsule below the axis: its push would point out of the ball
+        x[i] = (a + b) * 0.5 - up * (cables.radius(e) - 0.2e-3);
+        let mut state = crate::contact::ball_string::BallStringState::new(bs);
+        rebuild(cables, bs, &mut state, &x);
+        let mut force = vec![Vec3::zeros(); x.len()];
+        capsule_forces(cables, bs, &mut state, &x, &vec![Vec3::zeros(); x.len()], &mut force, ContactTotals::default());
+        assert_eq!(force[i], Vec3::zeros());
+        assert_eq!(state.rules.behind_string, 1);
+        assert_eq!(state.rules.total(), 1);
+    }
 
     /// A ball node pressed into a string's capsule is pushed out along the line from
     /// the string's axis with κ_A·Aᵢ·(penetration), Aᵢ its quarter-quads' area, and the

@@ -6,7 +6,7 @@
 
 use rayon::prelude::*;
 
-use super::{BallStringContact, BallStringState};
+use super::{BallStringContact, BallStringState, RuleEvents};
 use crate::contact::history::{CarriedContact, ContactTotals};
 use crate::contact::penalty::contact_force;
 use crate::contact::smooth_min::smooth_min_of;
@@ -134,12 +134,12 @@ pub(super) struct Point {
 /// (see `gap_on_kept_side`), and a new contact opens only from outside
 /// (`Surface::outside`), at most half a radius deep: deeper than a step's approach,
 /// and a deeper first gap is penalty energy that no work stored.
-fn pushed_gap(cables: &Cables, bs: &BallStringContact, x: &[Vec3], point: &Point, blended: f64, old: Option<&CarriedContact>) -> Option<(f64, f64, Vec3)> {
+fn pushed_gap(cables: &Cables, bs: &BallStringContact, x: &[Vec3], point: &Point, blended: f64, old: Option<&CarriedContact>, rules: &mut RuleEvents) -> Option<(f64, f64, Vec3)> {
     let [a, b] = cables.cable_nodes[point.element].map(|i| i as usize);
     let p = x[a] * (1.0 - point.along) + x[b] * point.along;
     let (distance, direction) = bs.surface.unsigned(x, p, point.face, &point.closest);
     let outside = || bs.surface.outside(x, point.face, &point.closest, distance, direction);
-    let (gap, side) = gap_on_kept_side(distance, blended, cables.radius(point.element), bs.depth_limit, old.map(|o| o.gap), outside)?;
+    let (gap, side) = gap_on_kept_side(distance, blended, cables.radius(point.element), bs.depth_limit, old.map(|o| o.gap), outside, rules)?;
     Some((gap, side, direction))
 }
 
@@ -153,8 +153,9 @@ fn pushed_gap(cables: &Cables, bs: &BallStringContact, x: &[Vec3], point: &Point
 /// there the folds of the felt are not. Farther out a contact keeps its side, so a
 /// point that the test would move to the other side at a distance was not moved
 /// there by its motion. Without a last step the point must lie `outside` and at
-/// most `r`/2 deep.
-fn gap_on_kept_side(distance: f64, blended: f64, r: f64, depth_limit: f64, last_gap: Option<f64>, outside: impl FnOnce() -> bool) -> Option<(f64, f64)> {
+/// most `r`/2 deep. `rules` counts the refused openings, the contacts dropped past
+/// `depth_limit` and those kept inside.
+fn gap_on_kept_side(distance: f64, blended: f64, r: f64, depth_limit: f64, last_gap: Option<f64>, outside: impl FnOnce() -> bool, rules: &mut RuleEvents) -> Option<(f64, f64)> {
     let side = match last_gap {
         Some(gap) if distance >= 0.25 * r && gap + r != 0.0 => (gap + r).signum(),
         Some(_) => {
@@ -165,10 +166,21 @@ fn gap_on_kept_side(distance: f64, blended: f64, r: f64, depth_limit: f64, last_
             }
         }
         None if distance >= 0.5 * r && outside() => 1.0,
-        None => return None,
+        None => {
+            // within half a radius of the surface, or inside the ball: penetrating either way
+            rules.refused_open += 1;
+            return None;
+        }
     };
     let gap = if side > 0.0 { blended - r } else { -distance - r };
-    (gap < 0.0 && gap >= -depth_limit).then_some((gap, side))
+    if gap < -depth_limit {
+        rules.past_depth += 1;
+        return None;
+    }
+    if gap < 0.0 && side < 0.0 {
+        rules.felt_folded += 1;
+    }
+    (gap < 0.0).then_some((gap, side))
 }
 
 /// Face contact forces [N] into `force`, added to the totals `t`.
@@ -254,7 +266,7 @@ where
         let near = &triangles[point.near.0 as usize..point.near.1 as usize];
         blend.resize(near.len(), 0.0);
         let blended = smooth_min_of(near.iter().map(|t| t.distance), blend_width(r), &mut blend);
-        let Some((gap, side, direction)) = pushed_gap(cables, bs, x, point, blended, old) else {
+        let Some((gap, side, direction)) = pushed_gap(cables, bs, x, point, blended, old, &mut st.rules) else {
             continue;
         };
         // the push on the string is −k·gap along the gap's gradient: outside, the

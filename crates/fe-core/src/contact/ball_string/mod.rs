@@ -153,6 +153,47 @@ impl BallStringContact {
     }
 }
 
+/// How often each of the contact's rules decided a contact instead of the penalty
+/// alone, in contact evaluations (a node or point, a step) [-]: the audit of what the
+/// formulation leaves to rules (docs/stringbed.md, "The contact's rules").
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
+pub struct RuleEvents {
+    /// Pass 1: a push on a ball node dropped, more than half of it out of the ball
+    /// (the node lies behind the string).
+    pub behind_string: u64,
+    /// Pass 1: a node past the string's axis pushed back the way it came (its side
+    /// from its history).
+    pub past_axis: u64,
+    /// Pass 2: a string point pushed from inside the ball's surface, where the felt
+    /// folds over the string (its side from its history, or near the surface from
+    /// the surface's own test).
+    pub felt_folded: u64,
+    /// Pass 2: a new contact not opened, the point deeper than half the string's
+    /// radius or inside the ball.
+    pub refused_open: u64,
+    /// Pass 2: a contact dropped, deeper than the depth limit.
+    pub past_depth: u64,
+}
+
+impl RuleEvents {
+    /// All the events [-].
+    pub fn total(&self) -> u64 {
+        self.behind_string + self.past_axis + self.felt_folded + self.refused_open + self.past_depth
+    }
+
+    /// The events since `start` [-].
+    pub fn since(&self, start: &RuleEvents) -> RuleEvents {
+        RuleEvents {
+            behind_string: self.behind_string - start.behind_string,
+            past_axis: self.past_axis - start.past_axis,
+            felt_folded: self.felt_folded - start.felt_folded,
+            refused_open: self.refused_open - start.refused_open,
+            past_depth: self.past_depth - start.past_depth,
+        }
+    }
+}
+
 /// Candidates, histories and stiffness of the ball–string contact.
 #[derive(Debug, Clone)]
 pub struct BallStringState {
@@ -172,6 +213,8 @@ pub struct BallStringState {
     /// Penalty energy of the contacts that opened already pressed deeper than
     /// `BallStringContact::dropped_depth`, so far [J]: energy no work stored.
     pub opened: f64,
+    /// The rules' decisions so far (`RuleEvents`).
+    pub rules: RuleEvents,
     /// Built with the candidates: the faces that `point_candidates` names (ascending),
     /// the slot in that list of each pair's face, and the bounds of each element's
     /// run of pairs; a step then shapes each face once, not once per pair.
@@ -197,6 +240,7 @@ impl BallStringState {
             dissipated: 0.0,
             released: 0.0,
             opened: 0.0,
+            rules: RuleEvents::default(),
             point_faces: Vec::new(),
             point_slots: Vec::new(),
             point_runs: Vec::new(),

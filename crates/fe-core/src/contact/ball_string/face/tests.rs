@@ -11,7 +11,7 @@ fn a_contact_keeps_its_side_and_a_new_one_opens_only_from_just_outside() {
     // distance and last gap in radii, the direction from the closest point along
     // ±z; returns (gap in radii, the push's z), with the smooth minimum `blended`
     let blended_gap = |distance: f64, blended: f64, direction: f64, last: Option<f64>, outside: bool| {
-        gap_on_kept_side(distance * r, blended * r, r, limit, last.map(|g| g * r), || outside).map(|(g, side)| ((g / r * 1e9).round() / 1e9, direction * side))
+        gap_on_kept_side(distance * r, blended * r, r, limit, last.map(|g| g * r), || outside, &mut RuleEvents::default()).map(|(g, side)| ((g / r * 1e9).round() / 1e9, direction * side))
     };
     let gap = |distance: f64, direction: f64, last: Option<f64>, outside: bool| blended_gap(distance, distance, direction, last, outside);
     // outside, the gap is the smooth minimum's, which may lie below the least
@@ -36,6 +36,31 @@ fn a_contact_keeps_its_side_and_a_new_one_opens_only_from_just_outside() {
     // the contact ends past the depth limit or once the gap opens
     assert_eq!(gap(6.0, -1.0, Some(-6.9), true), None);
     assert_eq!(gap(1.01, 1.0, Some(-0.01), true), None);
+}
+
+/// Each decision the side rule takes instead of the penalty is counted once, and
+/// a plain contact or a plain miss is not.
+#[test]
+fn the_side_rules_decisions_are_counted() {
+    let (r, limit) = (0.66e-3, 4e-3);
+    let mut rules = RuleEvents::default();
+    let mut count = |distance: f64, last: Option<f64>, outside: bool| {
+        gap_on_kept_side(distance * r, distance * r, r, limit, last.map(|g| g * r), || outside, &mut rules);
+    };
+    // a first touch from just outside, a miss, a contact that keeps its outside side
+    count(0.9, None, true);
+    count(1.1, None, true);
+    count(0.6, Some(-0.3), false);
+    // refused: too deep for a first touch, and inside
+    count(0.3, None, true);
+    count(0.9, None, false);
+    // past the depth limit
+    count(6.0, Some(-6.9), true);
+    // kept inside by its history, twice
+    count(0.6, Some(-1.4), true);
+    count(0.7, Some(-1.6), true);
+    assert_eq!(rules, RuleEvents { refused_open: 2, past_depth: 1, felt_folded: 2, ..Default::default() });
+    assert_eq!(rules.total(), 5);
 }
 
 #[test]
@@ -67,7 +92,7 @@ fn pruned_face_search_finds_the_contacts_of_a_full_search() {
                         let near = &near[p.near.0 as usize..p.near.1 as usize];
                         let mut weights = vec![0.0; near.len()];
                         let v = smooth_min(&near.iter().map(|t| t.distance).collect::<Vec<_>>(), width, &mut weights);
-                        pushed_gap(cables, bs, x, &p, v, bst.point_history.get(p.key))?;
+                        pushed_gap(cables, bs, x, &p, v, bst.point_history.get(p.key), &mut RuleEvents::default())?;
                         let taking: Vec<Near> = near.iter().zip(&weights).filter(|(_, &w)| w > 0.0).map(|(t, _)| *t).collect();
                         Some((Point { near: (0, 0), ..p }, v, taking))
                     })
