@@ -76,8 +76,7 @@ pub struct RunOutput {
     /// Penalty energy of the ball–string contacts that opened already pressed
     /// [J] (`BallStringState::opened`), over the run.
     pub ball_string_opened: f64,
-    /// How often the ball–string contact's rules decided a contact, over the run
-    /// (`contact::ball_string::RuleEvents`).
+    /// How often the ball–string contact's rules decided a contact (`RuleEvents`).
     pub ball_string_rules: crate::contact::ball_string::RuleEvents,
 }
 
@@ -219,10 +218,8 @@ struct Stepper<'m> {
     elapsed_prev: f64,
     /// Wall time [s] of each pass (`RunOutput::pass_seconds`).
     clock: [f64; 5],
-    /// `BallStringState::released` and `opened` at the start [J].
-    released_start: (f64, f64),
-    /// `BallStringState::rules` at the start.
-    rules_start: crate::contact::ball_string::RuleEvents,
+    /// `BallStringState::released` and `opened` at the start [J], and its `rules`.
+    released_start: (f64, f64, crate::contact::ball_string::RuleEvents),
 }
 
 impl<'m> Stepper<'m> {
@@ -271,8 +268,7 @@ impl<'m> Stepper<'m> {
             dt_prev: 0.0,
             elapsed_prev: 0.0,
             clock: [0.0; 5],
-            released_start: state.ball_string.as_ref().map_or((0.0, 0.0), |s| (s.released, s.opened)),
-            rules_start: state.ball_string.as_ref().map_or_else(Default::default, |s| s.rules),
+            released_start: state.ball_string.as_ref().map_or((0.0, 0.0, Default::default()), |s| (s.released, s.opened, s.rules)),
         })
     }
 
@@ -392,7 +388,7 @@ impl<'m> Stepper<'m> {
             states: self.states,
             ball_string_released: state.ball_string.as_ref().map_or(0.0, |s| s.released) - self.released_start.0,
             ball_string_opened: state.ball_string.as_ref().map_or(0.0, |s| s.opened) - self.released_start.1,
-            ball_string_rules: state.ball_string.as_ref().map_or_else(Default::default, |s| s.rules.since(&self.rules_start)),
+            ball_string_rules: state.ball_string.as_ref().map_or_else(Default::default, |s| s.rules.since(&self.released_start.2)),
         }
     }
 }
