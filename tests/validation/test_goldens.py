@@ -39,11 +39,11 @@ def test_the_docs_snapshot_holds_the_golden_figures():
         "plate_5", "plate_30", "head_clamped_centre", "head_clamped_off_centre", "free_racket"]
     for name, row in linked.items():
         golden = STORED[name]["summary"]
+        # flatten drops the timing keys (wall_time_s)
         for key, value in goldens.flatten(row or {}).items():
-            if key != "wall_time_s":
-                have = golden[key if key in golden else key.replace("estimate_", "estimate.", 1)]
-                assert goldens.close(have, value), (
-                    f"{name}: {key} is {value!r} in validation/results/, {have!r} in the golden")
+            have = golden[key if key in golden else key.replace("estimate_", "estimate.", 1)]
+            assert goldens.close(have, value), (
+                f"{name}: {key} is {value!r} in validation/results/, {have!r} in the golden")
 
 
 @pytest.mark.core

@@ -99,12 +99,12 @@ fn cantilever_two_elements_through_the_thickness() {
     assert!((parallelogram - 1.0).abs() < 0.06, "parallelogram: {parallelogram}");
 }
 
-/// Tip deflection over Timoshenko's of a cantilever of ν = 0.49 (length 6, width
-/// 0.5, 12 elements along, `through` through the thickness) whose interior sections
+/// Tip deflection over Timoshenko's of a cantilever of ν = 0.49 (length 6 m, width
+/// 0.5 m, 12 elements along, `through` through the thickness) whose interior sections
 /// tilt alternately by ±tan⁻¹(`tilt`) in the plane of bending, so that its elements
-/// are keystones across the thickness, as the ball's cells are across its wall (their
-/// side faces are radial). `length_over_thickness`: an element's length over the
-/// beam's thickness.
+/// are keystones across the thickness: a straight proxy of the ball's cells, whose
+/// radial side faces make each a keystone across the wall. `length_over_thickness`:
+/// an element's length over the beam's thickness.
 fn keystone_cantilever(length_over_thickness: f64, tilt: f64, through: usize) -> f64 {
     let (l, w, along, nu) = (6.0, 0.5, 12, 0.49);
     let dx = l / along as f64;
@@ -123,20 +123,24 @@ fn keystone_cantilever(length_over_thickness: f64, tilt: f64, through: usize) ->
     mean(&u, &tip, 2) / exact
 }
 
-/// The ball's keystones (docs/notes/2026-12-25-plate-mesh-convergence.md): on the
-/// fine ball (16 cells per cube edge: 2.8° per side, element length 0.82 of the
-/// 3.4 mm core wall) the taper costs under 1 % of the bending compliance (measured
-/// 0.978 against 0.980 square, one layer). The default ball's (8 cells: 5.6°,
-/// 1.65) locks: measured 0.915 against 0.981, 0.868 against 0.939 with two layers,
-/// about 7 % too stiff; reported, and asserted to lock, so that an element that
-/// removes it also updates docs/ball.md's known limits.
+/// The ball's keystones (docs/notes/2026-12-25-plate-mesh-convergence.md), one
+/// layer: the square sections bend within 4 % of Timoshenko (measured 0.980 and
+/// 0.981); on the fine ball's proportions (16 cells per cube edge: 2.8° per side,
+/// element length 0.82 of the 3.4 mm core wall) the taper changes the compliance
+/// by under 1 % (0.978); on the default ball's (8 cells: 5.6°, 1.65) it locks, 0.915
+/// against 0.981, about 7 % too stiff. Asserted as measured, so that an element
+/// that removes the locking also updates docs/ball.md's known limits.
 #[test]
 fn keystone_cells_lock_on_the_default_ball_not_on_the_fine_one() {
     let fine = [keystone_cantilever(0.82, 0.049, 1), keystone_cantilever(0.82, 0.0, 1)];
     let default = [keystone_cantilever(1.65, 0.098, 1), keystone_cantilever(1.65, 0.0, 1)];
     println!("fine keystone / square: {:.4} / {:.4}; default: {:.4} / {:.4}", fine[0], fine[1], default[0], default[1]);
-    assert!(fine[0] / fine[1] > 0.99, "fine: {fine:?}");
-    assert!(default[0] / default[1] < 0.95, "default no longer locks: {default:?}");
+    for square in [fine[1], default[1]] {
+        assert!((square - 1.0).abs() < 0.04, "square sections: {square}");
+    }
+    assert!((fine[0] / fine[1] - 1.0).abs() < 0.01, "fine: {fine:?}");
+    let locked = default[0] / default[1];
+    assert!(locked > 0.90 && locked < 0.95, "default keystones: {default:?} (no longer locked: update docs/ball.md)");
 }
 
 /// Centre deflection of a clamped square plate (side 1 m, a/t = 50) under

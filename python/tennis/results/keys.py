@@ -64,14 +64,15 @@ SUMMARY_KEYS: dict[str, Key] = {
     "stable_step_s": Key("s", "median time step of the run", RACKET_SHOTS),
     "string_step_s": Key("s", "stable time step of the strings alone", RACKET_SHOTS),
     "broad_phase_builds": Key("", "rebuilds of the ball-string broad phase", RACKET_SHOTS),
-    "contact_rule_events": Key("", "ball-string contact evaluations (a node or string point, a step) that a rule of "
-                                   "the contact decided instead of its penalty alone (0: none did; contact_rules "
-                                   "breaks it down)", RACKET_SHOTS),
+    "contact_rule_events": Key("", "ball-string contact evaluations (a node or string point, a step) that one of the "
+                                   "contact's five counted rules decided instead of its penalty alone (0: none did; "
+                                   "contact_rules breaks it down)", RACKET_SHOTS),
     "contact_rules.behind_string": Key("", "pushes on a ball node dropped, more than half of the push out of the ball",
                                        RACKET_SHOTS),
     "contact_rules.past_axis": Key("", "ball nodes past a string's axis pushed back the way they came", RACKET_SHOTS),
     "contact_rules.felt_folded": Key("", "string points pushed from inside the ball's surface, the felt folded over "
-                                         "the string (the side from the contact's history)", RACKET_SHOTS),
+                                         "the string (the side from the contact's history, or near the surface from "
+                                         "its own test)", RACKET_SHOTS),
     "contact_rules.refused_open": Key("", "new string-point contacts not opened: deeper than half the string's radius, "
                                           "or inside the ball", RACKET_SHOTS),
     "contact_rules.past_depth": Key("", "string-point contacts dropped past the depth limit", RACKET_SHOTS),

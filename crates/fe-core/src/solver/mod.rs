@@ -218,8 +218,8 @@ struct Stepper<'m> {
     elapsed_prev: f64,
     /// Wall time [s] of each pass (`RunOutput::pass_seconds`).
     clock: [f64; 5],
-    /// `BallStringState::released` and `opened` at the start [J], and its `rules`.
-    released_start: (f64, f64, crate::contact::ball_string::RuleEvents),
+    /// The ball–string contact's `released` and `opened` at the start [J], and its `rules`.
+    ball_string_start: (f64, f64, crate::contact::ball_string::RuleEvents),
 }
 
 impl<'m> Stepper<'m> {
@@ -268,7 +268,7 @@ impl<'m> Stepper<'m> {
             dt_prev: 0.0,
             elapsed_prev: 0.0,
             clock: [0.0; 5],
-            released_start: state.ball_string.as_ref().map_or((0.0, 0.0, Default::default()), |s| (s.released, s.opened, s.rules)),
+            ball_string_start: state.ball_string.as_ref().map_or((0.0, 0.0, Default::default()), |s| (s.released, s.opened, s.rules)),
         })
     }
 
@@ -386,9 +386,9 @@ impl<'m> Stepper<'m> {
             broad_phase_regrowths: state.string_contact.as_ref().map_or(0, |s| s.candidates.regrowths)
                 + state.ball_string.as_ref().map_or(0, |s| s.node_candidates.regrowths + s.point_candidates.regrowths),
             states: self.states,
-            ball_string_released: state.ball_string.as_ref().map_or(0.0, |s| s.released) - self.released_start.0,
-            ball_string_opened: state.ball_string.as_ref().map_or(0.0, |s| s.opened) - self.released_start.1,
-            ball_string_rules: state.ball_string.as_ref().map_or_else(Default::default, |s| s.rules.since(&self.released_start.2)),
+            ball_string_released: state.ball_string.as_ref().map_or(0.0, |s| s.released) - self.ball_string_start.0,
+            ball_string_opened: state.ball_string.as_ref().map_or(0.0, |s| s.opened) - self.ball_string_start.1,
+            ball_string_rules: state.ball_string.as_ref().map_or_else(Default::default, |s| s.rules.since(&self.ball_string_start.2)),
         }
     }
 }

@@ -71,15 +71,14 @@ pub(super) fn capsule_forces(
         };
         directions.clear();
         shares.clear();
-        let (gap, n) = {
+        let (gap, n, past_axis) = {
             let d = x[i] - point(&closest);
             let towards = if closest.1 > 0.0 { d / closest.1 } else { old.map_or(-outward, |o| o.normal) };
             if old.is_some_and(|o| towards.dot(&o.normal) < 0.0) {
                 // past the string's axis, pressed back the way it came: the closest segment alone
-                st.rules.past_axis += 1;
                 directions.push((closest, -towards));
                 shares.push(1.0);
-                (-closest.1 - r, -towards)
+                (-closest.1 - r, -towards, true)
             } else {
                 let near = || run.iter().filter(|c| c.1 < closest.1 + width);
                 distances.clear();
@@ -91,7 +90,7 @@ pub(super) fn capsule_forces(
                     directions.push((*c, if c.1 > 0.0 { d / c.1 } else { towards }));
                 }
                 let gradient: Vec3 = directions.iter().zip(&shares).map(|((_, u), w)| u * *w).sum();
-                (v - r, gradient)
+                (v - r, gradient, false)
             }
         };
         let length = n.norm();
@@ -104,6 +103,7 @@ pub(super) fn capsule_forces(
             st.rules.behind_string += 1;
             continue;
         }
+        st.rules.past_axis += past_axis as u64;
         let k = bs.node_stiffness[i];
         let mut string_dx = Vec3::zeros();
         for ((c, _), w) in directions.iter().zip(&shares) {

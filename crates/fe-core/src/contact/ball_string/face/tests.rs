@@ -56,11 +56,12 @@ fn the_side_rules_decisions_are_counted() {
     count(0.9, None, false);
     // past the depth limit
     count(6.0, Some(-6.9), true);
-    // kept inside by its history, twice
+    // kept inside by its history, twice, and inside by the surface's own test near it
     count(0.6, Some(-1.4), true);
     count(0.7, Some(-1.6), true);
-    assert_eq!(rules, RuleEvents { refused_open: 2, past_depth: 1, felt_folded: 2, ..Default::default() });
-    assert_eq!(rules.total(), 5);
+    count(0.1, Some(-0.5), false);
+    assert_eq!(rules, RuleEvents { refused_open: 2, past_depth: 1, felt_folded: 3, ..Default::default() });
+    assert_eq!(rules.total(), 6);
 }
 
 #[test]
