@@ -1,5 +1,7 @@
 """The Dask runner: a LocalCluster of 2 single-threaded worker processes on 127.0.0.1."""
 
+import os
+
 import pytest
 from tennis.study.interface import Backend
 from tennis.study.catalog import Catalog
@@ -23,6 +25,17 @@ speed = [10.0, 12.0, 14.0, 16.0, 18.0, 20.0, 22.0, 24.0]
 def runner():
     with DaskRunner(workers=2) as runner:
         yield runner
+
+
+def test_a_closed_runner_leaves_the_environment_as_it_found_it(monkeypatch):
+    """The nanny writes its workers' pre-spawn environment (one BLAS thread) into this process's
+    os.environ; a closed runner puts it back, so a later subprocess keeps its BLAS threads."""
+    monkeypatch.delenv("OPENBLAS_NUM_THREADS", raising=False)
+    monkeypatch.setenv("OMP_NUM_THREADS", "3")
+    with DaskRunner(workers=1):
+        pass
+    assert "OPENBLAS_NUM_THREADS" not in os.environ
+    assert os.environ["OMP_NUM_THREADS"] == "3"
 
 
 def test_local_cluster_workers(tmp_path, runner):

@@ -248,22 +248,33 @@ class DaskRunner:
             return
         import dask
 
-        # one run at a time per worker: a run that crashes its worker takes no queued run with it
-        with dask.config.set({"distributed.scheduler.worker-saturation": 1.0}):
-            cluster = LocalCluster(
-                n_workers=self.workers or worker_count_default(),
-                threads_per_worker=1,
-                processes=True,
-                host="127.0.0.1",
-                dashboard_address=None,
-                env={"RAYON_NUM_THREADS": "1"},
-            )
-        # shut down in order: the client, then the cluster (which closes its workers before its
-        # scheduler); a worker's heartbeat caught by its own shutdown is not logged (HeartbeatAtShutdown)
-        with cluster:
-            with Client(cluster) as client:
-                client.register_worker_callbacks(setup=quiet_shutdown)
-                yield client
+        # the nanny writes its workers' pre-spawn environment (one BLAS thread) into this
+        # process's os.environ and leaves it there; put it back when the cluster closes
+        spawn_keys = dask.config.get("distributed.nanny.pre-spawn-environ", {})
+        saved = {key: os.environ.get(key) for key in spawn_keys}
+        try:
+            # one run at a time per worker: a run that crashes its worker takes no queued run with it
+            with dask.config.set({"distributed.scheduler.worker-saturation": 1.0}):
+                cluster = LocalCluster(
+                    n_workers=self.workers or worker_count_default(),
+                    threads_per_worker=1,
+                    processes=True,
+                    host="127.0.0.1",
+                    dashboard_address=None,
+                    env={"RAYON_NUM_THREADS": "1"},
+                )
+            # shut down in order: the client, then the cluster (which closes its workers before its
+            # scheduler); a worker's heartbeat caught by its own shutdown is not logged
+            with cluster:
+                with Client(cluster) as client:
+                    client.register_worker_callbacks(setup=quiet_shutdown)
+                    yield client
+        finally:
+            for key, value in saved.items():
+                if value is None:
+                    os.environ.pop(key, None)
+                else:
+                    os.environ[key] = value
 
 
 HEARTBEAT_FAILED = "Failed to communicate with scheduler during heartbeat"
