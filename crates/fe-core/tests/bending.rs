@@ -128,8 +128,11 @@ fn keystone_cantilever(length_over_thickness: f64, tilt: f64, through: usize) ->
 /// 0.981); on the fine ball's proportions (16 cells per cube edge: 2.8° per side,
 /// element length 0.82 of the 3.4 mm core wall) the taper changes the compliance
 /// by under 1 % (0.978); on the default ball's (8 cells: 5.6°, 1.65) it locks, 0.915
-/// against 0.981, about 7 % too stiff. Asserted as measured, so that an element
-/// that removes the locking also updates docs/ball.md's known limits.
+/// against 0.981, about 7 % too stiff: the centre's thickness strain, which the
+/// cell's edges along the thickness do not have (an edge-sampled thickness strain
+/// gave 0.982, docs/notes/2026-12-25-plate-mesh-gap-is-dynamic.md). Asserted as
+/// measured, so that an element that removes the locking also updates docs/ball.md's
+/// known limits.
 #[test]
 fn keystone_cells_lock_on_the_default_ball_not_on_the_fine_one() {
     let fine = [keystone_cantilever(0.82, 0.049, 1), keystone_cantilever(0.82, 0.0, 1)];
