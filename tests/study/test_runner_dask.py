@@ -31,11 +31,18 @@ def test_a_closed_runner_leaves_the_environment_as_it_found_it(monkeypatch):
     """The nanny writes its workers' pre-spawn environment (one BLAS thread) into this process's
     os.environ; a closed runner puts it back, so a later subprocess keeps its BLAS threads."""
     monkeypatch.delenv("OPENBLAS_NUM_THREADS", raising=False)
+    monkeypatch.delenv("PYTHONHASHSEED", raising=False)
     monkeypatch.setenv("OMP_NUM_THREADS", "3")
     with DaskRunner(workers=1):
         pass
     assert "OPENBLAS_NUM_THREADS" not in os.environ
+    assert "PYTHONHASHSEED" not in os.environ
     assert os.environ["OMP_NUM_THREADS"] == "3"
+    # a value it replaces comes back too: the nanny sets its own seed over "0"
+    monkeypatch.setenv("PYTHONHASHSEED", "0")
+    with DaskRunner(workers=1):
+        pass
+    assert os.environ["PYTHONHASHSEED"] == "0"
 
 
 def test_local_cluster_workers(tmp_path, runner):

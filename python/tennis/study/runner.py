@@ -248,9 +248,10 @@ class DaskRunner:
             return
         import dask
 
-        # the nanny writes its workers' pre-spawn environment (one BLAS thread) into this
-        # process's os.environ and leaves it there; put it back when the cluster closes
-        spawn_keys = dask.config.get("distributed.nanny.pre-spawn-environ", {})
+        # the nanny writes its workers' pre-spawn environment (one BLAS thread) and a
+        # PYTHONHASHSEED into this process's os.environ and leaves them there; put them
+        # back when the cluster closes
+        spawn_keys = [*dask.config.get("distributed.nanny.pre-spawn-environ", {}), "PYTHONHASHSEED"]
         saved = {key: os.environ.get(key) for key in spawn_keys}
         try:
             # one run at a time per worker: a run that crashes its worker takes no queued run with it
@@ -265,6 +266,7 @@ class DaskRunner:
                 )
             # shut down in order: the client, then the cluster (which closes its workers before its
             # scheduler); a worker's heartbeat caught by its own shutdown is not logged
+            # (HeartbeatAtShutdown)
             with cluster:
                 with Client(cluster) as client:
                     client.register_worker_callbacks(setup=quiet_shutdown)
