@@ -7,12 +7,17 @@ u = ∇(φ Pₙ) + ∇×∇×(r ψ Pₙ r̂), with φ = zₙ(h r), ψ = zₙ(k r
 k = ω/c_T; the frequencies are the roots of the 4 × 4 determinant of σ_rr and σ_rθ at the
 inner and outer radius (2 × 2 of σ_rr for n = 0).
 
-Model: the core's mesh (no felt, no gas pressure, not inflated), its Ogden rubber's
-small-strain shear modulus and its bulk modulus, the elastic response only (no Prony
-branches), started from rest in its reference shape with a radial velocity
-0.2 m/s × Pₙ(cos θ) and free of any contact. The frequency is a least-squares fit of two
-sinusoids to the outer surface's Pₙ amplitude over ``END_TIME``: the flexural branch, which
-the fit reports, and the extensional one above it, which the same start excites.
+Model: the punctured core's mesh (no felt; its vented gas has no gauge pressure and, for
+n ≥ 1, no first-order volume change; not inflated), its Ogden rubber's small-strain shear
+modulus and its bulk modulus, the elastic response only (no Prony branches), started from
+rest in its reference shape with a radial velocity 0.2 m/s × Pₙ(cos θ) about the z axis and
+free of any contact. The frequency is a least-squares fit of one sinusoid to the outer
+nodes' Pₙ amplitude over ``END_TIME``, started from the zero crossings' estimate.
+
+The cube-sphere mesh has cubic, not spherical, symmetry: it splits each degree's 2n + 1
+modes into a few frequencies, and Pₙ about a cube axis (z) starts the lowest of them
+(docs/notes/2026-12-25-plate-mesh-gap-is-dynamic.md). The faceted mesh also has less volume
+than the shell, so with the core's mass its density is higher: the table gives the ratio.
 
 Usage: ``python -m validation.shell_modes [--meshes default,m12,m16,m24] [--degrees 2,3,4,5,6,8]``
 (meshes ``mN`` are N cells per cube edge, two core layers).
@@ -100,14 +105,15 @@ def core_model(mesh: str):
     return part, model, shear, core["bulk_modulus"], p["core_inner_diameter"] / 2, p["core_outer_diameter"] / 2, p["core_mass"]
 
 
-def fe_frequency(n: int, part, model, *, end_time: float = END_TIME, threads: int = 0) -> float:
-    """The flexural frequency [Hz] of degree ``n`` of the compiled core ``model`` (module docstring)."""
+def fe_frequency(n: int, part, model, *, axis=(0.0, 0.0, 1.0), end_time: float = END_TIME, threads: int = 0) -> float:
+    """The flexural frequency [Hz] of degree ``n`` of the compiled core ``model``, started with
+    Pₙ about the unit vector ``axis`` (module docstring)."""
     x = part.mesh.node_x + np.array([0.0, 0.0, 0.1 - part.mesh.node_x[:, 2].min()])  # far above the plane
     d = x - x.mean(axis=0)
     r = np.linalg.norm(d, axis=1)
-    pn = legendre.legval(d[:, 2] / r, np.eye(n + 1)[n])
+    pn = legendre.legval(d @ np.asarray(axis, dtype=float) / r, np.eye(n + 1)[n])
     v = (START_SPEED * pn / r)[:, None] * d
-    h = model.run(x, v, end_time=end_time, separation_time=1.0, record_interval=RECORD_INTERVAL,
+    h = model.run(x, v, end_time=end_time, separation_time=0.0, record_interval=RECORD_INTERVAL,
                   viscoelastic=False, threads=threads)
     t = np.asarray(h["states"]["time"])
     xs = np.asarray(h["states"]["node_x"])[:, :len(x)]
@@ -118,48 +124,48 @@ def fe_frequency(n: int, part, model, *, end_time: float = END_TIME, threads: in
     crossings = np.nonzero(np.diff(np.sign(a)) != 0)[0]
     f0 = (len(crossings) - 1) / 2.0 / (t[crossings[-1]] - t[crossings[0]])
 
-    def two(t, f, c1, s1, f2, c2, s2):
-        return c1 * np.cos(2 * np.pi * f * t) + s1 * np.sin(2 * np.pi * f * t) + c2 * np.cos(2 * np.pi * f2 * t) + s2 * np.sin(2 * np.pi * f2 * t)
+    def wave(t, f, c, s):
+        return c * np.cos(2 * np.pi * f * t) + s * np.sin(2 * np.pi * f * t)
 
-    best = None
-    for ratio in (2.5, 3.5, 4.5):
-        try:
-            fit, _ = curve_fit(two, t, a, p0=[f0, 0.0, a.std(), ratio * f0, 0.0, a.std() / 10], maxfev=20000)
-        except RuntimeError:
-            continue
-        residual = float(np.sum((two(t, *fit) - a) ** 2))
-        if best is None or residual < best[0]:
-            best = (residual, abs(fit[0]))
-    return best[1] if best else f0
+    fit, _ = curve_fit(wave, t, a, p0=[f0, 0.0, a.std()], maxfev=20000)
+    if not abs(abs(fit[0]) / f0 - 1) < 0.1:
+        raise RuntimeError(f"degree {n}: the fit's {abs(fit[0]):.1f} Hz is not the zero crossings' {f0:.1f} Hz")
+    return abs(fit[0])
 
 
 def run(meshes, degrees, progress=print) -> dict:
     from tennis.presets.meshes import MESH_PRESETS
 
-    for m in meshes:
-        if m not in MESH_PRESETS and m.startswith("m") and m[1:].isdigit():
-            MESH_PRESETS[m] = (int(m[1:]), 2, 1)
-    out = {"exact": {}, "fe": {}}
-    for mesh in meshes:
-        part, model, shear, bulk, inner, outer, mass = core_model(mesh)
-        density = mass / (4.0 / 3.0 * math.pi * (outer**3 - inner**3))
-        row = {}
-        for n in degrees:
-            if n not in out["exact"]:
-                out["exact"][n] = exact_frequencies(n, inner, outer, shear, bulk, density, 2000.0)[0]
-            row[n] = fe_frequency(n, part, model)
-            progress(f"{mesh} n={n}: {row[n]:.1f} Hz, exact {out['exact'][n]:.1f} Hz ({row[n] / out['exact'][n] - 1:+.2%})")
-        out["fe"][mesh] = row
+    added = [m for m in meshes if m not in MESH_PRESETS and m.startswith("m") and m[1:].isdigit()]
+    for m in added:
+        MESH_PRESETS[m] = (int(m[1:]), 2, 1)
+    out = {"exact": {}, "fe": {}, "density_ratio": {}}
+    try:
+        for mesh in meshes:
+            part, model, shear, bulk, inner, outer, mass = core_model(mesh)
+            density = mass / (4.0 / 3.0 * math.pi * (outer**3 - inner**3))
+            out["density_ratio"][mesh] = part.inputs["parts"][0]["density"] / density
+            row = {}
+            for n in degrees:
+                if n not in out["exact"]:
+                    out["exact"][n] = exact_frequencies(n, inner, outer, shear, bulk, density, 2000.0)[0]
+                row[n] = fe_frequency(n, part, model)
+                progress(f"{mesh} n={n}: {row[n]:.1f} Hz, exact {out['exact'][n]:.1f} Hz ({row[n] / out['exact'][n] - 1:+.2%})")
+            out["fe"][mesh] = row
+    finally:
+        for m in added:
+            del MESH_PRESETS[m]
     return out
 
 
 def table(result: dict) -> str:
     degrees = list(result["exact"])
-    lines = ["| mesh | " + " | ".join(f"n = {n} [Hz]" for n in degrees) + " |",
-             "|---|" + "---:|" * len(degrees),
-             "| exact | " + " | ".join(f"{result['exact'][n]:.1f}" for n in degrees) + " |"]
+    lines = ["| mesh | density / exact shell's | " + " | ".join(f"n = {n} [Hz]" for n in degrees) + " |",
+             "|---|---:|" + "---:|" * len(degrees),
+             "| exact | 1 | " + " | ".join(f"{result['exact'][n]:.1f}" for n in degrees) + " |"]
     for mesh, row in result["fe"].items():
-        lines.append(f"| {mesh} | " + " | ".join(f"{row[n]:.1f} ({row[n] / result['exact'][n] - 1:+.1%})" for n in degrees) + " |")
+        lines.append(f"| {mesh} | {result['density_ratio'][mesh]:.4f} | "
+                     + " | ".join(f"{row[n]:.1f} ({row[n] / result['exact'][n] - 1:+.1%})" for n in degrees) + " |")
     return "\n".join(lines)
 
 
@@ -168,7 +174,10 @@ def main(argv=None) -> int:
     ap.add_argument("--meshes", default="default,m12,m16,m24", help="comma-separated meshes (presets or mN)")
     ap.add_argument("--degrees", default="2,3,4,5,6,8", help="comma-separated Legendre degrees, each >= 2")
     a = ap.parse_args(argv)
-    result = run(a.meshes.split(","), [int(n) for n in a.degrees.split(",")])
+    degrees = [int(n) for n in a.degrees.split(",")]
+    if min(degrees) < 2:
+        ap.error(f"--degrees {a.degrees}: each degree must be at least 2 (n = 0 and 1 move the vented gas or the whole ball)")
+    result = run(a.meshes.split(","), degrees)
     print(table(result))
     return 0
 

@@ -32,22 +32,22 @@ def test_a_thin_shell_breathes_at_the_membrane_frequency():
 
 
 @pytest.mark.slow
-def test_the_default_core_rings_within_two_and_a_half_percent_of_the_exact_shell():
-    """Measured on the default mesh (8 cells per cube edge): n = 2, 3, 4 at −0.9, −1.8 and
-    −2.0 % (docs/notes/2026-12-25-plate-mesh-gap-is-dynamic.md); a wall 5 % too stiff or too
-    soft would move them 2.5 %."""
+def test_the_default_core_rings_as_measured_against_the_exact_shell():
+    """Asserted as measured on the default mesh (8 cells per cube edge), Pₙ about a cube axis:
+    n = 2, 3, 4 at −0.94, −1.76 and −2.02 % (docs/notes/2026-12-25-plate-mesh-gap-is-dynamic.md),
+    within 0.4 %: a wall 1 % stiffer or softer moves them 0.5 %."""
     part, model, shear, bulk, inner, outer, mass = core_model("default")
     density = mass / (4 / 3 * math.pi * (outer**3 - inner**3))
-    for n in (2, 3, 4):
+    for n, measured in ((2, -0.0094), (3, -0.0176), (4, -0.0202)):
         exact = exact_frequencies(n, inner, outer, shear, bulk, density, 2000.0)[0]
         got = fe_frequency(n, part, model)
         print(f"n = {n}: {got:.1f} Hz against {exact:.1f} Hz")
-        assert got / exact - 1 == pytest.approx(-1.5e-2, abs=1.0e-2), n
+        assert got / exact - 1 == pytest.approx(measured, abs=0.004), n
 
 
 @pytest.mark.slow
 def test_twelve_cells_ring_closer_to_the_exact_shell_than_eight(monkeypatch):
-    """n = 4, the degree the plate impact rings in: −2.0 % on 8 cells, −1.2 % on 12, from below."""
+    """n = 4: −2.02 % on 8 cells, −1.22 % on 12 (asserted within 0.4 %), both from below."""
     from tennis.presets.meshes import MESH_PRESETS
 
     monkeypatch.setitem(MESH_PRESETS, "m12", (12, 2, 1))
@@ -60,4 +60,4 @@ def test_twelve_cells_ring_closer_to_the_exact_shell_than_eight(monkeypatch):
         errors[mesh] = fe_frequency(n, part, model) / exact - 1
     print(errors)
     assert errors["default"] < errors["m12"] < 0
-    assert abs(errors["m12"]) < 0.75 * abs(errors["default"])
+    assert errors["m12"] == pytest.approx(-0.0122, abs=0.004)
