@@ -28,6 +28,7 @@ from __future__ import annotations
 import argparse
 import math
 import sys
+from dataclasses import dataclass
 
 import numpy as np
 from numpy.polynomial import legendre
@@ -88,9 +89,36 @@ def exact_frequencies(n: int, inner: float, outer: float, shear: float, bulk: fl
             for i in change]
 
 
-def core_model(mesh: str):
-    """The bare core's part inputs and compiled model (no gas pressure, not inflated) and its
-    material: (part, model, shear [Pa], bulk [Pa], inner and outer radius [m], mass [kg])."""
+#: the exact solver's scan [Hz]: above every degree's flexural frequency this module measures
+EXACT_SCAN_HZ = 2000.0
+
+
+@dataclass(frozen=True)
+class Core:
+    """The bare core on one mesh: its part inputs and compiled model (no gas pressure, not
+    inflated), its rubber's small-strain shear and bulk moduli [Pa], its radii [m] and the
+    density [kg/m³] of its mass on the exact shell's volume."""
+
+    part: object
+    model: object
+    shear: float
+    bulk: float
+    inner: float
+    outer: float
+    density: float
+
+    def exact(self, n: int) -> float:
+        """The exact shell's flexural (lowest) frequency [Hz] of degree ``n``."""
+        return exact_frequencies(n, self.inner, self.outer, self.shear, self.bulk, self.density, EXACT_SCAN_HZ)[0]
+
+    @property
+    def density_ratio(self) -> float:
+        """The mesh's density over the exact shell's [-]: its faceted volume is smaller."""
+        return self.part.inputs["parts"][0]["density"] / self.density
+
+
+def core_model(mesh: str) -> Core:
+    """The bare core on ``mesh`` (:class:`Core`)."""
     from tennis.assemble.ball import ball_inputs
     from tennis.assemble.builder import ModelBuilder
     from tennis.presets.ball import PRINCE_TOUR
@@ -101,13 +129,15 @@ def core_model(mesh: str):
     model = ModelBuilder().add_ball(part, plane_friction=0.0, plane_layer=None).finalize().model
     core = part.inputs["parts"][0]
     shear = 0.5 * sum(m * a for m, a in zip(core["ogden_mu"], core["ogden_alpha"]))
-    p = PRINCE_TOUR
-    return part, model, shear, core["bulk_modulus"], p["core_inner_diameter"] / 2, p["core_outer_diameter"] / 2, p["core_mass"]
+    inner, outer = PRINCE_TOUR["core_inner_diameter"] / 2, PRINCE_TOUR["core_outer_diameter"] / 2
+    density = PRINCE_TOUR["core_mass"] / (4.0 / 3.0 * math.pi * (outer**3 - inner**3))
+    return Core(part, model, shear, core["bulk_modulus"], inner, outer, density)
 
 
-def fe_frequency(n: int, part, model, *, axis=(0.0, 0.0, 1.0), end_time: float = END_TIME, threads: int = 0) -> float:
-    """The flexural frequency [Hz] of degree ``n`` of the compiled core ``model``, started with
-    Pₙ about the unit vector ``axis`` (module docstring)."""
+def fe_frequency(n: int, core: Core, *, axis=(0.0, 0.0, 1.0), end_time: float = END_TIME, threads: int = 0) -> float:
+    """The flexural frequency [Hz] of degree ``n`` of the ``core``'s model, started with Pₙ
+    about the unit vector ``axis`` (module docstring)."""
+    part, model = core.part, core.model
     x = part.mesh.node_x + np.array([0.0, 0.0, 0.1 - part.mesh.node_x[:, 2].min()])  # far above the plane
     d = x - x.mean(axis=0)
     r = np.linalg.norm(d, axis=1)
@@ -142,14 +172,13 @@ def run(meshes, degrees, progress=print) -> dict:
     out = {"exact": {}, "fe": {}, "density_ratio": {}}
     try:
         for mesh in meshes:
-            part, model, shear, bulk, inner, outer, mass = core_model(mesh)
-            density = mass / (4.0 / 3.0 * math.pi * (outer**3 - inner**3))
-            out["density_ratio"][mesh] = part.inputs["parts"][0]["density"] / density
+            core = core_model(mesh)
+            out["density_ratio"][mesh] = core.density_ratio
             row = {}
             for n in degrees:
                 if n not in out["exact"]:
-                    out["exact"][n] = exact_frequencies(n, inner, outer, shear, bulk, density, 2000.0)[0]
-                row[n] = fe_frequency(n, part, model)
+                    out["exact"][n] = core.exact(n)
+                row[n] = fe_frequency(n, core)
                 progress(f"{mesh} n={n}: {row[n]:.1f} Hz, exact {out['exact'][n]:.1f} Hz ({row[n] / out['exact'][n] - 1:+.2%})")
             out["fe"][mesh] = row
     finally:

@@ -36,11 +36,10 @@ def test_the_default_core_rings_as_measured_against_the_exact_shell():
     """Asserted as measured on the default mesh (8 cells per cube edge), Pₙ about a cube axis:
     n = 2, 3, 4 at −0.94, −1.76 and −2.02 % (docs/notes/2026-12-25-plate-mesh-gap-is-dynamic.md),
     within 0.4 %: a wall 1 % stiffer or softer moves them 0.5 %."""
-    part, model, shear, bulk, inner, outer, mass = core_model("default")
-    density = mass / (4 / 3 * math.pi * (outer**3 - inner**3))
+    core = core_model("default")
     for n, measured in ((2, -0.0094), (3, -0.0176), (4, -0.0202)):
-        exact = exact_frequencies(n, inner, outer, shear, bulk, density, 2000.0)[0]
-        got = fe_frequency(n, part, model)
+        exact = core.exact(n)
+        got = fe_frequency(n, core)
         print(f"n = {n}: {got:.1f} Hz against {exact:.1f} Hz")
         assert got / exact - 1 == pytest.approx(measured, abs=0.004), n
 
@@ -54,10 +53,8 @@ def test_twelve_cells_ring_closer_to_the_exact_shell_than_eight(monkeypatch):
     n = 4
     errors = {}
     for mesh in ("default", "m12"):
-        part, model, shear, bulk, inner, outer, mass = core_model(mesh)
-        density = mass / (4 / 3 * math.pi * (outer**3 - inner**3))
-        exact = exact_frequencies(n, inner, outer, shear, bulk, density, 2000.0)[0]
-        errors[mesh] = fe_frequency(n, part, model) / exact - 1
+        core = core_model(mesh)
+        errors[mesh] = fe_frequency(n, core) / core.exact(n) - 1
     print(errors)
     assert errors["default"] < errors["m12"] < 0
     assert errors["m12"] == pytest.approx(-0.0122, abs=0.004)
