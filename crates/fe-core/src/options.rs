@@ -83,6 +83,7 @@ pub static RANGES: &[Range] = &[
     range("relax.max_steps", 1.0, false, INF, true, "(steps)", Some(200_000.0), "most relaxation steps"),
     range("relax.dt_scale", 0.0, true, 1.0, false, "(fraction of the stable step)", Some(0.5), "fraction of the stable element step taken"),
     range("relax.damping", 0.0, false, INF, true, "1/s", Some(0.0), "viscous damping rate instead of kinetic damping when > 0"),
+    range("press.ramp_steps", 0.0, false, INF, true, "(relaxation steps)", Some(2000.0), "steps over which the plates move from one station to the next"),
     range("part.density", 0.0, true, INF, true, "kg/m^3", None, "mass density"),
     range("part.bulk_linear", 0.0, false, 5.0, false, "(dimensionless)", Some(0.06), "linear bulk-viscosity coefficient"),
     range("part.bulk_quadratic", 0.0, false, 5.0, false, "(dimensionless)", Some(1.5), "quadratic bulk-viscosity coefficient"),

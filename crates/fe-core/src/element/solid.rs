@@ -131,13 +131,13 @@ impl PartStep {
         Self { prony, shear_modulus: part.shear_modulus(), hourglass }
     }
 
-    /// The hourglass resistance of an element of this part whose current wave
-    /// modulus is `modulus` [Pa].
+    /// The hourglass resistance of an element of this part; a foam's from its
+    /// current loading secant `secant` [Pa].
     #[inline(always)]
-    pub fn hourglass_moduli(&self, modulus: f64, viscoelastic: bool) -> HourglassModuli {
+    pub fn hourglass_moduli(&self, secant: f64, viscoelastic: bool) -> HourglassModuli {
         match &self.hourglass {
             Some(both) => both[usize::from(!viscoelastic)],
-            None => Material::foam_hourglass_moduli(modulus),
+            None => Material::foam_hourglass_moduli(secant),
         }
     }
 }
@@ -251,7 +251,7 @@ pub fn hex_kernel_with(
     let c = (modulus / part.density).sqrt();
     rate_terms(part, reference, || f_dot * f_inv_t.transpose(), x, j, rate, volume, length, c, &mut history.foam_viscous, opts.dt, opts.energies, &mut tau, &mut out);
     let p = tau * f_inv_t;
-    let moduli = step.hourglass_moduli(modulus, opts.viscoelastic);
+    let moduli = step.hourglass_moduli(response.secant_modulus, opts.viscoelastic);
     let sums = corner_sums(x);
     let (q_force, hourglass_energy) = reference.hourglass_update(&f, &sums, &moduli, &mut history.hourglass);
     out.hourglass_energy = hourglass_energy;

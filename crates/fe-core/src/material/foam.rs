@@ -85,6 +85,17 @@ impl Foam {
         }
     }
 
+    /// Loading-curve secant modulus s(e)/e [Pa] at compressive strain `e` (E in
+    /// tension and unstrained).
+    #[inline(always)]
+    pub fn secant(&self, e: f64) -> f64 {
+        if e <= 0.0 {
+            self.modulus
+        } else {
+            self.loading(e).0 / e
+        }
+    }
+
     /// Unloading factor φ for current compression `e` below the history maximum.
     #[inline(always)]
     pub fn unloading_factor(&self, e: f64, e_max: f64) -> f64 {

@@ -33,6 +33,9 @@ pub struct PrincipalResponse {
     pub energy_density: f64,
     /// P-wave modulus of the current state [Pa], for the stable step.
     pub wave_modulus: f64,
+    /// A foam's loading secant s(e)/e at its largest principal compression [Pa],
+    /// for its hourglass resistance (0 for a rubber, whose moduli are fixed).
+    pub secant_modulus: f64,
 }
 
 impl Material {
@@ -47,12 +50,13 @@ impl Material {
         match self {
             Material::Rubber { ogden, .. } => {
                 let (tau, w) = ogden.kirchhoff(lambda);
-                PrincipalResponse { tau, energy_density: w, wave_modulus: ogden.wave_modulus(j, shear) }
+                PrincipalResponse { tau, energy_density: w, wave_modulus: ogden.wave_modulus(j, shear), secant_modulus: 0.0 }
             }
             Material::Foam(foam) => {
                 let (tau, tangent) = foam.kirchhoff(lambda, e_max);
                 let w = if energy { lambda.iter().map(|l| foam.stored_energy(1.0 - l, *e_max)).sum::<f64>() } else { 0.0 };
-                PrincipalResponse { tau, energy_density: w, wave_modulus: tangent }
+                let e = lambda.iter().map(|l| 1.0 - l).fold(f64::MIN, f64::max);
+                PrincipalResponse { tau, energy_density: w, wave_modulus: tangent, secant_modulus: foam.secant(e) }
             }
         }
     }
@@ -87,12 +91,14 @@ impl Material {
         Some(moduli)
     }
 
-    /// A foam's hourglass resistance at its current loading tangent `tangent` [Pa]:
-    /// the felt's principal stresses are uncoupled (ν = 0), so its shear modulus is
-    /// half the tangent, and a crushed felt resists as stiffly as it loads.
+    /// A foam's hourglass resistance at its loading secant `secant` [Pa]: the
+    /// felt's principal stresses are uncoupled (ν = 0), so its shear modulus is half
+    /// the modulus. The force is that modulus times the amplitudes (a total form), so
+    /// the secant s(e)/e, not the tangent, is the modulus that goes with it: a crushed
+    /// felt resists as its stress does, and a felt back at its shape carries nothing.
     #[inline(always)]
-    pub fn foam_hourglass_moduli(tangent: f64) -> HourglassModuli {
-        HourglassModuli::elastic(0.5 * tangent)
+    pub fn foam_hourglass_moduli(secant: f64) -> HourglassModuli {
+        HourglassModuli::elastic(0.5 * secant)
     }
 
     /// The Prony factors over a step `dt` [s] (`Prony::step_factors`; ones for a foam).

@@ -10,13 +10,15 @@
 //! shape of the one before: the path decides the branch a buckling shell is on,
 //! and the felt's largest compression (its hysteresis) carries from station to
 //! station. The viscoelastic history is not advanced (fully relaxed rubber).
-//! A change of axis starts the plates' friction histories afresh.
+//! A change of axis starts the plates' friction histories afresh. The plates
+//! move from one station to the next over `press.ramp_steps` relaxation steps,
+//! and a station is not converged before they arrive.
 
 use crate::contact::plane::{plane_forces, PlaneContact, PlaneInput, PlaneState};
 use crate::element::solid::SolidOptions;
 use crate::error::ModelError;
 use crate::model::Model;
-use crate::options::RelaxOptions;
+use crate::options::{default_of, RelaxOptions};
 use crate::state::State;
 use crate::{SimulationError, Vec3};
 
@@ -98,6 +100,13 @@ pub fn press(model: &Model, state: &mut State, opts: &RelaxOptions, plates: &Pla
     super::on_pool_thread(|| press_here(model, state, opts, plates, stations))
 }
 
+/// Extent [m] of the plate nodes along `axis`.
+fn extent_along(plates: &Plates, state: &State, axis: Vec3) -> f64 {
+    let along = plates.nodes.iter().map(|&i| state.node_x[i as usize].dot(&axis));
+    let (lo, hi) = along.fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), z| (lo.min(z), hi.max(z)));
+    hi - lo
+}
+
 fn plate(plates: &Plates, origin: Vec3, normal: Vec3, n: usize) -> Result<PlaneContact, ModelError> {
     let input = PlaneInput { nodes: plates.nodes.clone(), origin, normal, friction: plates.friction, stiffness: plates.stiffness, node_area: plates.node_area.clone(), layer: None };
     PlaneContact::new(input, n).map_err(|e| ModelError(format!("press plates: {}", e.0)))
@@ -118,31 +127,41 @@ fn press_here(model: &Model, state: &mut State, opts: &RelaxOptions, plates: &Pl
         return Err(ModelError(format!("press plates: stiffness = {} N/m^3: allowed (0, {most:.4e}] N/m^3 on this body at the relaxation's step", plates.stiffness)).into());
     }
     let mut out = Vec::with_capacity(stations.len());
-    let mut held: Option<(Vec3, PlaneState, PlaneState)> = None;
+    // a plate that jumps to its station crushes the felt under it before the body
+    // follows, and the felt keeps the largest compression: the plates move there over
+    // `ramp` relaxation steps instead, from the last station's gap on the same axis
+    // (or from where they first touch)
+    let ramp = default_of("press.ramp_steps");
+    let mut held: Option<(Vec3, f64, PlaneState, PlaneState)> = None;
     for s in stations {
         let len = s.axis.norm();
         if !(len > 0.0 && len.is_finite() && s.gap.is_finite() && s.gap > 0.0) {
             return Err(ModelError(format!("press station: axis = {:?}, gap = {} m: allowed a finite non-zero axis and a gap > 0 m", s.axis.as_slice(), s.gap)).into());
         }
         let axis = s.axis / len;
-        let lower = plate(plates, plates.centre - axis * (0.5 * s.gap), axis, n)?;
-        let upper = plate(plates, plates.centre + axis * (0.5 * s.gap), -axis, n)?;
-        let (mut sl, mut su) = match held.take() {
-            Some((a, sl, su)) if a == axis => (sl, su),
-            _ => (PlaneState::new(&lower), PlaneState::new(&upper)),
+        let mut lower = plate(plates, plates.centre - axis * (0.5 * s.gap), axis, n)?;
+        let mut upper = plate(plates, plates.centre + axis * (0.5 * s.gap), -axis, n)?;
+        let (from, mut sl, mut su) = match held.take() {
+            Some((a, gap, sl, su)) if a == axis => (gap, sl, su),
+            _ => (extent_along(plates, state, axis).max(s.gap), PlaneState::new(&lower), PlaneState::new(&upper)),
         };
-        let (mut fl, mut fu) = (0.0, 0.0);
+        let (mut fl, mut fu, mut calls) = (0.0, 0.0, 0.0);
         // rigid plates without a layer: the plane contact does not read the velocities
         let still = vec![Vec3::zeros(); n];
         let mut pass = |x: &[Vec3], dx: &[Vec3], f: &mut Forces| {
+            let along = (calls / ramp).min(1.0);
+            let gap = from + (s.gap - from) * along;
+            lower.origin = plates.centre - axis * (0.5 * gap);
+            upper.origin = plates.centre + axis * (0.5 * gap);
+            calls += 1.0;
             fl = plane_forces(&lower, &mut sl, x, &still, dx, &mut f.contact, &mut f.friction).normal_force;
             fu = plane_forces(&upper, &mut su, x, &still, dx, &mut f.contact, &mut f.friction).normal_force;
+            along >= 1.0
         };
         let r = relax_here(model, state, opts, None, Some(&mut pass))?;
-        let along = plates.nodes.iter().map(|&i| state.node_x[i as usize].dot(&axis));
-        let (lo, hi) = along.fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), z| (lo.min(z), hi.max(z)));
-        out.push(PressPoint { gap: s.gap, force_lower: fl, force_upper: fu, extent: hi - lo, steps: r.steps, residual: r.residual, converged: r.converged });
-        held = Some((axis, sl, su));
+        let extent = extent_along(plates, state, axis);
+        out.push(PressPoint { gap: s.gap, force_lower: fl, force_upper: fu, extent, steps: r.steps, residual: r.residual, converged: r.converged });
+        held = Some((axis, s.gap, sl, su));
     }
     Ok(out)
 }

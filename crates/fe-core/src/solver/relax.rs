@@ -35,8 +35,9 @@ pub type RelaxHook<'a> = &'a mut (dyn FnMut(RelaxProgress) -> Flow + Send);
 /// A force pass a caller adds to a relaxation (the plates of [`super::press`]): called
 /// after every evaluation with the positions [m] and the last step's displacements [m];
 /// it adds its forces [N] into `Forces::contact` and `Forces::friction`, which are
-/// zeroed before the call (a relaxation has no plane contact of its own).
-pub(crate) type ExtraPass<'a> = &'a mut (dyn FnMut(&[Vec3], &[Vec3], &mut Forces) + Send);
+/// zeroed before the call (a relaxation has no plane contact of its own), and says
+/// whether its loads have reached their final values (no convergence before).
+pub(crate) type ExtraPass<'a> = &'a mut (dyn FnMut(&[Vec3], &[Vec3], &mut Forces) -> bool + Send);
 
 #[derive(Debug, Clone, Copy)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize))]
@@ -83,14 +84,15 @@ pub(crate) fn relax_here(
     let inverted = |state: &State, b| watchdog::inverted(model, state, b);
     let mut passes = |state: &mut State, buffers: &mut Buffers, forces: &mut Forces, dx: &[Vec3]| {
         let totals = evaluate(model, state, buffers, forces, dx, elastic).map_err(|b| inverted(state, b))?;
+        let mut settled = true;
         if let Some(extra) = extra.as_mut() {
             forces.contact.iter_mut().chain(forces.friction.iter_mut()).for_each(|f| *f = Vec3::zeros());
-            extra(&state.node_x, dx, forces);
+            settled = extra(&state.node_x, dx, forces);
             forces.sum_passes();
         }
-        Ok::<_, SimulationError>(totals)
+        Ok::<_, SimulationError>((totals, settled))
     };
-    let mut totals = passes(state, &mut buffers, &mut forces, &dx)?;
+    let (mut totals, mut settled) = passes(state, &mut buffers, &mut forces, &dx)?;
     state.node_v.iter_mut().for_each(|v| *v = Vec3::zeros());
     let mut ke_prev = 0.0;
     let mut residual = f64::INFINITY;
@@ -112,7 +114,8 @@ pub(crate) fn relax_here(
         // a floor of 1 µN per node keeps an unloaded model (a punctured ball) from
         // chasing round-off relative to a load that is itself round-off
         residual = (r2 / l2.max(n as f64 * 1e-12)).sqrt();
-        if residual < opts.tolerance {
+        // an extra pass still moving its loads (a press plate on its way) is not an equilibrium
+        if residual < opts.tolerance && settled {
             report(&mut progress, 1.0, step);
             return Ok(RelaxReport { steps: step, residual, converged: true, gas_pressure: totals.gas_pressure, gas_volume: totals.gas_volume });
         }
@@ -145,7 +148,7 @@ pub(crate) fn relax_here(
             state.node_x[i] += dx[i];
         }
         state.step += 1;
-        totals = passes(state, &mut buffers, &mut forces, &dx)?;
+        (totals, settled) = passes(state, &mut buffers, &mut forces, &dx)?;
         watchdog::check_finite(model, state, |i| forces.total(i))?;
     }
     state.node_v.iter_mut().for_each(|v| *v = Vec3::zeros());

@@ -30,7 +30,9 @@
 //! its normal strains, as in the ASQBI element. [`HourglassStiffness`] states the
 //! same strains in the element's natural basis, so a parallelogram bends as a
 //! rectangle does (the form above is its rectangular case). The generalised forces are
-//! Q = ∂U/∂q, updated incrementally in the co-rotational axes; each of the
+//! Q = ∂U/∂q in the co-rotational axes: the elastic part is the current shear
+//! modulus times K̂q (a foam's modulus follows its compression, and an update
+//! μK̂Δq at a varying μ would lock in force), and each of the
 //! material's Prony branches carries its own part, which decays with the branch
 //! (Qᵦ ← e^(−βΔt) Qᵦ + gain Gᵦ K̂Δq, the continuum's hereditary update), so the
 //! hourglass resistance relaxes and dissipates as the element's stress does.
@@ -72,8 +74,11 @@ pub fn poisson_ratio(bulk: f64, shear: f64) -> f64 {
 pub struct HourglassHistory {
     /// Mode amplitudes qₘᵢ at the last evaluation [m].
     pub amplitude: ModeAxes,
-    /// Generalised forces of the elastic response [N].
-    pub force: ModeAxes,
+    /// K̂q: the elastic response's generalised forces per unit shear modulus
+    /// [N/Pa] at the amplitudes, summed from the increments K̂Δq. The elastic
+    /// force is the current modulus times it, so a foam whose tangent fell as it
+    /// unloaded keeps no force its amplitudes no longer have.
+    pub unit_force: ModeAxes,
     /// Generalised forces of each Prony branch [N].
     pub branch_force: [ModeAxes; PRONY_MAX_TERMS],
     /// The amplitudes and total forces as vectors [m], [N], one per mode, for the
@@ -193,8 +198,8 @@ impl HexReference {
         let mut total = [[0.0; 3]; 4];
         for m in 0..4 {
             for i in 0..3 {
-                hist.force[m][i] += moduli.shear * unit[m][i];
-                total[m][i] = hist.force[m][i];
+                hist.unit_force[m][i] += unit[m][i];
+                total[m][i] = moduli.shear * hist.unit_force[m][i];
             }
         }
         for (b, &(decay, gain)) in moduli.branch[..moduli.branches].iter().enumerate() {

@@ -272,8 +272,11 @@ pub fn hex_kernel(part: &Part, reference: &HexReference, x: &[Vec3; 8], v: &[Vec
                 let n = dirs.column(k);
                 tau += n * n.transpose() * tau_k[k];
             }
-            // ν = 0: the loading slope is the P-wave modulus, G = E/2
-            (tau, slope, Resistance { shear: 0.5 * slope, poisson: 0.0, branches: Vec::new() })
+            // ν = 0: the loading slope is the P-wave modulus; the hourglass force is
+            // G q with G half the loading curve's secant at the largest compression
+            let leading = lambda.iter().map(|l| 1.0 - l).fold(f64::MIN, f64::max);
+            let secant = if leading > 0.0 { felt_stress(foam, leading) / leading } else { foam.modulus };
+            (tau, slope, Resistance { shear: 0.5 * secant, poisson: 0.0, branches: Vec::new() })
         }
     };
     let f_inv = f.try_inverse().ok_or(j)?;

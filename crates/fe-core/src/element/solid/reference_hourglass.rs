@@ -129,11 +129,12 @@ pub fn hourglass_forces(reference: &HexReference, x: &[Vec3; 8], r: &Resistance,
         }
     }
     let unit = unit_forces(&dq, &reference.hourglass_stiffness.basis, reference.volume, r.poisson);
+    // the elastic part from the amplitudes themselves, at the current modulus
+    let elastic = unit_forces(&hist.amplitude, &reference.hourglass_stiffness.basis, reference.volume, r.poisson);
     let mut total = [[0.0; 3]; 4];
     for m in 0..4 {
         for i in 0..3 {
-            hist.force[m][i] += r.shear * unit[m][i];
-            total[m][i] = hist.force[m][i];
+            total[m][i] = r.shear * elastic[m][i];
             for (b, &(decay, gain)) in r.branches.iter().enumerate() {
                 hist.branch_force[b][m][i] = decay * hist.branch_force[b][m][i] + gain * unit[m][i];
                 total[m][i] += hist.branch_force[b][m][i];

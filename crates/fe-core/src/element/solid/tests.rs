@@ -133,6 +133,39 @@ fn felt_cycle_books_its_hysteresis_as_dissipation() {
     assert!((work - loop_area).abs() < 1e-6 * loop_area, "{work} vs {loop_area}");
 }
 
+/// A felt element crushed to 70 %, bent in an hourglass mode while its modulus
+/// is 15 times the initial one, released and unbent: back at its reference
+/// shape it carries no force. An update μK̂Δq at the varying modulus would keep
+/// (μ_crushed − μ₀)K̂q of the bending as a locked-in force (22.4 N of a 27.5 N
+/// peak, measured with that update).
+#[test]
+fn felt_returned_to_its_shape_carries_no_hourglass_force() {
+    let p = part(fixtures::felt());
+    let h = 2e-3;
+    let x0 = cube(h);
+    let r = HexReference::new(&x0, 0.0).unwrap();
+    // compression e along z and an ξη hourglass amplitude b [m] along x
+    let at = |e: f64, b: f64| -> [Vec3; 8] {
+        std::array::from_fn(|a| Vec3::new(x0[a].x + b * HEX_CORNERS[a][0] * HEX_CORNERS[a][1], x0[a].y, x0[a].z * (1.0 - e)))
+    };
+    let mut hist = HexHistory::default();
+    let opts = SolidOptions { dt: 0.0, viscoelastic: false, energies: true };
+    let (mut e, mut b, mut peak) = (0.0, 0.0, 0.0_f64);
+    let mut f = [Vec3::zeros(); 8];
+    for (e_end, b_end) in [(0.7, 0.0), (0.7, 0.1 * h), (0.0, 0.1 * h), (0.0, 0.0)] {
+        let (e0, b0) = (e, b);
+        for i in 1..=400 {
+            let s = i as f64 / 400.0;
+            (e, b) = (e0 + (e_end - e0) * s, b0 + (b_end - b0) * s);
+            f = [Vec3::zeros(); 8];
+            hex_kernel(&p, &r, &at(e, b), &[Vec3::zeros(); 8], &mut hist, opts, &mut f).unwrap();
+            peak = peak.max(f.iter().map(|v| v.norm()).fold(0.0, f64::max));
+        }
+    }
+    let left = f.iter().map(|v| v.norm()).fold(0.0, f64::max);
+    assert!(peak > 0.0 && left < 1e-12 * peak, "force left {left} N against a peak of {peak} N");
+}
+
 /// LS-DYNA's characteristic length V/A_max on a sheared 1 × 2 × 3 mm brick
 /// (x += ½ z): the volume stays 6 mm³, the y-z faces tilt to an area √45 mm²,
 /// the largest, so l = 6/√45 mm; a cube of side h gives h (the former h/√3-type

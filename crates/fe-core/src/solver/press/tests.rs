@@ -86,7 +86,8 @@ fn a_bad_station_is_named() {
 }
 
 /// The inflated fixture ball squeezed by 2 mm: both plates carry the same force, and
-/// halving the load steps gives the same force (the path is quasi-static).
+/// halving the load steps gives the same force (the path is quasi-static: the felt
+/// keeps its largest compression, so a plate that overshoots would show).
 #[test]
 fn the_fixture_ball_is_pressed_in_equilibrium_independent_of_the_steps() {
     let fixture = BallFixture { cells: 4, ..Default::default() };
@@ -108,5 +109,7 @@ fn the_fixture_ball_is_pressed_in_equilibrium_independent_of_the_steps() {
     assert!(coarse.converged && fine.converged, "{coarse:?} {fine:?}");
     assert!(coarse.force_lower > 3.0, "{coarse:?}");
     assert!((coarse.force_lower - coarse.force_upper).abs() < 1e-3 * coarse.force_lower, "{coarse:?}");
-    assert!((coarse.force_lower / fine.force_lower - 1.0).abs() < 0.01, "{coarse:?} {fine:?}");
+    // 0.2 % apart with the plates moved over 2000 steps; 1.6 % over 125, 1.5 % with a
+    // hourglass force that locks in the felt's crushed stiffness
+    assert!((coarse.force_lower / fine.force_lower - 1.0).abs() < 0.005, "{coarse:?} {fine:?}");
 }
