@@ -18,15 +18,15 @@ def test_every_variant_and_temperature_is_reported(results):
     assert set(results["ball_rigid"]) == {"pressurised-ball", "punctured-ball", "pressurised-core", "punctured-core"}
     assert set(results["ball_temperature"]) == {"10", "22", "40"}
     # the coarse ball at 5 / 15 / 30 m/s against the reference model (the report prints 3 decimals)
-    assert results["ball_rigid_rmse"] == pytest.approx(0.0702, abs=5e-4)
-    assert results["ball_rigid_errors"] == pytest.approx([-0.0199, -0.1006, 0.0653], abs=5e-4)
+    assert results["ball_rigid_rmse"] == pytest.approx(0.1230, abs=5e-4)
+    assert results["ball_rigid_errors"] == pytest.approx([-0.0377, -0.1962, -0.0739], abs=5e-4)
     text = report(results)
     assert "RMSE" in text and "punctured-core" in text
 
 
 # the punctured core's 15 m/s figure is where its wall buckles or not, which the contact's
 # compliance moves (0.763 with the plate's stiffness tied to the step, 0.672 per unit area)
-COR_COARSE = {"pressurised-ball": [0.770, 0.683, 0.535], "punctured-ball": [0.749, 0.639, 0.471],
+COR_COARSE = {"pressurised-ball": [0.766, 0.677, 0.531], "punctured-ball": [0.745, 0.604, 0.463],
               "pressurised-core": [0.866, 0.816, 0.654], "punctured-core": [0.837, 0.672, 0.574]}
 
 

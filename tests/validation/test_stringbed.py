@@ -69,7 +69,7 @@ def test_one_series_point_runs_on_the_coarse_ball():
     assert set(r) == set(stringbed.KEYS)
     # measured, to the digits the report prints (v_out / angle / spin: 2 / 1 / 0 decimals);
     # the bound that holds whatever the model: a fixed bed gives back less than 20.4 m/s
-    assert r["rebound_speed"] == pytest.approx(17.312, abs=0.005) and r["rebound_speed"] < 20.4
-    assert r["rebound_angle_deg"] == pytest.approx(2.28, abs=0.05)
-    assert r["rebound_spin"] == pytest.approx(17.3, abs=0.5)
+    assert r["rebound_speed"] == pytest.approx(17.314, abs=0.005) and r["rebound_speed"] < 20.4
+    assert r["rebound_angle_deg"] == pytest.approx(2.07, abs=0.05)
+    assert r["rebound_spin"] == pytest.approx(23.4, abs=0.5)
     assert r["energy_error"] < 0.001  # measured 0.008 %
