@@ -15,9 +15,8 @@ above 7.4 mm) and the punctured ball rebounds below 1.35 m. The pressurised core
 ball the rules test: it has no expectation and is left out of the run (``variants`` takes it).
 
 The deformation test runs on the quick path of docs/itf.md's table by default (PATHS): the rules'
-full path has about six times the stations, and after its pre-compression the coarse ball never comes
-back below the initial load on the forward branch, so no deformation can be read off it (the
-report then says so).
+full path has about six times the stations. A deformation that cannot be read off the path (18 lb
+not reached, or no initial-load zero) is reported with the reason.
 
 Usage: ``python -m validation.itf [--mesh default] [--path quick|rules] [--out validation/out]``; also
 ``python -m validation.run --only itf``. Writes itf_report.md and itf_results.json.
@@ -38,7 +37,7 @@ from tennis.spec.ball import VARIANTS
 TEMPERATURE = 20.0
 #: the deformation test's path: "quick", docs/itf.md's settings (no pre-compression, 2 mm plate steps, residual
 #: 1e-4: about a sixth of the rules' stations), or "rules", the rules' full path (pre-compression on three axes,
-#: 1 mm steps, residual 1e-5; about 3 min per ball on the default mesh, 2 threads)
+#: 1 mm steps, residual 1e-5; about 9.5 min per ball on the default mesh, 1 thread)
 PATHS = {"quick": {"precompress": False, "step": 2e-3, "tolerance": 1e-4},
          "rules": {"precompress": True, "step": 1e-3, "tolerance": 1e-5}}
 DEFAULT_PATH = "quick"

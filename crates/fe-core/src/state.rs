@@ -56,7 +56,8 @@ pub struct Energy {
     pub strain: f64,
     /// Energy dissipated by bulk viscosity.
     pub viscous: f64,
-    /// Elastic hourglass energy.
+    /// Work done on the hourglass modes [J]: their elastic energy, and for a foam,
+    /// whose hourglass modulus follows its compression, not a stored potential.
     pub hourglass: f64,
     /// Gas energy relative to the start of the run.
     pub gas: f64,

@@ -216,7 +216,9 @@ impl Model {
     /// stations: (k, 4) rows (axis x, y, z, gap [m]); nodes: the nodes that touch the
     /// plates, node_area [m^2] (len(nodes),) each one's share of the touching surface;
     /// friction [-] and stiffness [N/m^3] per unit area of both plates; tolerance, max_steps,
-    /// dt_scale as for `relax`. Returns (node_x [m] at the last station, a dict of arrays
+    /// dt_scale as for `relax` (max_steps above press.ramp_steps: the plates move from one
+    /// station to the next over that many relaxation steps, and a station converges only
+    /// once they are there). Returns (node_x [m] at the last station, a dict of arrays
     /// one per station: gap [m], force_lower, force_upper [N], extent [m] (the nodes'
     /// extent along the axis), steps, residual, converged).
     #[pyo3(signature = (*, node_x, stations, nodes, node_area, centre, friction, stiffness, tolerance=None, max_steps=None, dt_scale=None, threads=0))]

@@ -13,14 +13,16 @@ the wall buckles): the plate gap steps by ``step`` along one path, pre-compressi
 y and z (once each: this model has no Mullins softening, so the rules' three rounds
 leave the same state as one), then forward and back on z, and the model is relaxed to
 equilibrium at every station (``tennis._core.Model.press``: dynamic relaxation with
-kinetic damping, one state along the whole path, so the felt's hysteresis carries over).
+kinetic damping, one state along the whole path, so the felt's hysteresis carries over;
+the plates move to each station over ``press.ramp_steps`` relaxation steps, so they do
+not crush the felt past the station before the ball follows).
 The deformation is the ball's own (its free extent less its extent between the plates,
 so the plates' penalty penetration is not counted), and the forward and return
 deformations are read off the force-deformation path (``crossing``).
 
 Quasi-static: every station is converged to the relaxation's residual (out-of-balance
-force / applied force) and the two plates carry the same force; halving ``step`` gives
-the same deformations (tests/itf). The rubber's viscoelastic history is not advanced: the
+force / applied force) and the two plates carry the same force; halving ``step`` moves
+the forward deformation by under 1.5 % (tests/itf). The rubber's viscoelastic history is not advanced: the
 rubber is fully relaxed, so the model's forward-return difference comes only from the
 felt's hysteresis, the plates' friction and the wall's buckling, not from the rubber's
 rate-dependent loss (docs/itf.md).

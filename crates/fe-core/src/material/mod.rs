@@ -75,7 +75,7 @@ impl Material {
     /// (`Prony::step_factors`): its equilibrium shear modulus, and each branch
     /// decaying as the branch's stress does; `viscoelastic` false: the elastic
     /// response alone (a relaxation), as the element's stress. None for a foam,
-    /// whose resistance follows its current tangent ([`Self::foam_hourglass_moduli`]).
+    /// whose resistance follows its current secant ([`Self::foam_hourglass_moduli`]).
     pub fn hourglass_moduli(&self, factors: &[(f64, f64); PRONY_MAX_TERMS], viscoelastic: bool) -> Option<HourglassModuli> {
         let Material::Rubber { ogden, prony } = self else {
             return None;
@@ -95,7 +95,10 @@ impl Material {
     /// felt's principal stresses are uncoupled (ν = 0), so its shear modulus is half
     /// the modulus. The force is that modulus times the amplitudes (a total form), so
     /// the secant s(e)/e, not the tangent, is the modulus that goes with it: a crushed
-    /// felt resists as its stress does, and a felt back at its shape carries nothing.
+    /// felt resists as its loading curve does (not φ-scaled while it unloads), and a
+    /// felt back at its shape carries nothing. μ(e)K̂q is no potential's gradient, so
+    /// a cycle that bends the felt, crushes it and unbends it returns ½Δμ qK̂q more
+    /// work than it took: the hourglass account books it, the balance still closes.
     #[inline(always)]
     pub fn foam_hourglass_moduli(secant: f64) -> HourglassModuli {
         HourglassModuli::elastic(0.5 * secant)

@@ -130,8 +130,12 @@ fn press_here(model: &Model, state: &mut State, opts: &RelaxOptions, plates: &Pl
     // a plate that jumps to its station crushes the felt under it before the body
     // follows, and the felt keeps the largest compression: the plates move there over
     // `ramp` relaxation steps instead, from the last station's gap on the same axis
-    // (or from where they first touch)
+    // (or from the body's extent along the axis: a body off the centre starts a
+    // little inside one plate)
     let ramp = default_of("press.ramp_steps");
+    if opts.max_steps as f64 <= ramp {
+        return Err(ModelError(format!("press relaxation: max_steps = {}: allowed more than press.ramp_steps = {ramp} (steps)", opts.max_steps)).into());
+    }
     let mut held: Option<(Vec3, f64, PlaneState, PlaneState)> = None;
     for s in stations {
         let len = s.axis.norm();

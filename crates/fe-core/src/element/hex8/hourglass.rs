@@ -76,7 +76,7 @@ pub struct HourglassHistory {
     pub amplitude: ModeAxes,
     /// K̂q: the elastic response's generalised forces per unit shear modulus
     /// [N/Pa] at the amplitudes, summed from the increments K̂Δq. The elastic
-    /// force is the current modulus times it, so a foam whose tangent fell as it
+    /// force is the current modulus times it, so a foam whose modulus fell as it
     /// unloaded keeps no force its amplitudes no longer have.
     pub unit_force: ModeAxes,
     /// Generalised forces of each Prony branch [N].

@@ -14,7 +14,8 @@ use crate::element::hex8::{HexReference, HourglassHistory, ModeAxes, HEX_CORNERS
 use crate::{Mat3, Vec3};
 
 /// One branch of the hourglass resistance: (decay over the step [-], shear
-/// modulus × gain [Pa]); the elastic part has decay 1 and is accumulated.
+/// modulus × gain [Pa]); the elastic part is the shear modulus times the
+/// forces of the current amplitudes.
 pub struct Resistance {
     pub shear: f64,
     pub poisson: f64,

@@ -76,6 +76,10 @@ fn a_bad_station_is_named() {
     let mut state = State::new(&model);
     let e = press(&model, &mut state, &opts(), &plates, &[Station { axis: Vec3::zeros(), gap: 0.01 }]).unwrap_err();
     assert_eq!(e.to_string(), "press station: axis = [0.0, 0.0, 0.0], gap = 0.01 m: allowed a finite non-zero axis and a gap > 0 m");
+    // a relaxation too short for the plates to reach their station is refused
+    let short = RelaxOptions { max_steps: 2000, ..opts() };
+    let e = press(&model, &mut state, &short, &plates, &[Station { axis: Vec3::z(), gap: 0.01 }]).unwrap_err();
+    assert_eq!(e.to_string(), "press relaxation: max_steps = 2000: allowed more than press.ramp_steps = 2000 (steps)");
     let bad = Plates { friction: 3.0, ..plates.clone() };
     let e = press(&model, &mut state, &opts(), &bad, &[Station { axis: Vec3::z(), gap: 0.01 }]).unwrap_err();
     assert_eq!(e.to_string(), "press plates: friction = 3: allowed [0, 2] (dimensionless)");
@@ -109,7 +113,6 @@ fn the_fixture_ball_is_pressed_in_equilibrium_independent_of_the_steps() {
     assert!(coarse.converged && fine.converged, "{coarse:?} {fine:?}");
     assert!(coarse.force_lower > 3.0, "{coarse:?}");
     assert!((coarse.force_lower - coarse.force_upper).abs() < 1e-3 * coarse.force_lower, "{coarse:?}");
-    // 0.2 % apart with the plates moved over 2000 steps; 1.6 % over 125, 1.5 % with a
-    // hourglass force that locks in the felt's crushed stiffness
+    // 0.26 % apart with the plates moved over 2000 steps, 1.64 % with jumping plates
     assert!((coarse.force_lower / fine.force_lower - 1.0).abs() < 0.005, "{coarse:?} {fine:?}");
 }
