@@ -105,16 +105,15 @@ def test_string_string_friction_leaves_the_rebound_speed_and_gives_snapback_spin
     assert slippery["rebound_angle_deg"] < min(r["rebound_angle_deg"] for r in rows[1:])
 
 
-@pytest.mark.xfail(strict=True, reason="with the smooth contact gap the coarse ball gains 74 % (60 -> 105 rad/s), "
-                                       "above the measured 14-58 %")
 def test_lubricated_crossings_give_the_measured_spin_gain():
     """Lindsey (2011, validation/stringbed.py LUBRICATION): lubricating the crossings
     gave 14-58 % more spin at 22 m/s, 28 deg, 330 rad/s backspin. Read as halving the
     reference's string-string friction 0.1, the model's gain lay in that range with the
     least-distance contact gap (coarse ball: 91 -> 112 rad/s, +23 %); with the smooth gap
-    the dry bed gives less spin and the gain is 74 % (60 -> 105 rad/s). No coefficients
-    were measured, so the experiment bounds the model's sensitivity only under that
-    reading."""
+    it was 74 % (60 -> 105 rad/s) while the felt's hourglass force kept its crushed
+    stiffness, and is 31 % (58 -> 76 rad/s) with the force following the felt's shape. No
+    coefficients were measured, so the experiment bounds the model's sensitivity only
+    under that reading."""
     from validation.stringbed import LUBRICATION as lub
     shot = {**BASE, "speed": lub["speed"], "angle": lub["angle"], "spin": -lub["backspin"], "tension": lub["tension"]}
     dry, wet = (tennis.run(tennis.spec_from_dict({**shot, "string_friction": f})).summary for f in (0.1, 0.05))
