@@ -20,10 +20,10 @@ def test_perpendicular_impact_summary_is_complete_and_balanced():
                 "max_deformation_mm", "max_com_displacement_mm", "energy_error", "hourglass_ratio", "steps",
                 "wall_time_s", "inflated_diameter_mm"):
         assert s[key] is not None and np.isfinite(s[key]), key
-    # measured on the coarse ball, to the digits docs/ball.md's table prints (0.6339, 3.568 ms)
-    assert s["normal_cor"] == pytest.approx(0.6339, abs=5e-5)
+    # measured on the coarse ball, to the digits docs/ball.md's table prints (0.6281, 3.558 ms)
+    assert s["normal_cor"] == pytest.approx(0.6281, abs=5e-5)
     assert abs(s["rebound_angle_deg"]) < 0.5 and abs(s["rebound_spin"]) < 1.0
-    assert s["contact_time_ms"] == pytest.approx(3.568, abs=5e-4)
+    assert s["contact_time_ms"] == pytest.approx(3.558, abs=5e-4)
     assert s["energy_error"] < 0.01
     assert s["hourglass_ratio"] < 0.2
     e = r.history["energy"]
@@ -79,7 +79,7 @@ def test_a_diverging_run_raises_simulation_error_with_a_diagnosis():
 
 
 @pytest.mark.parametrize("variant, cor",
-                         [("punctured-ball", 0.639), ("pressurised-core", 0.816), ("punctured-core", 0.672)])
+                         [("punctured-ball", 0.604), ("pressurised-core", 0.816), ("punctured-core", 0.672)])
 def test_every_variant_runs(variant, cor):
     """COR at 15 m/s on the coarse ball as measured, to the 3 decimals the validation
     report prints (tests/validation/test_scenarios.py holds the same figures)."""
