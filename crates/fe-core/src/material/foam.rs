@@ -85,17 +85,6 @@ impl Foam {
         }
     }
 
-    /// Loading-curve secant modulus s(e)/e [Pa] at compressive strain `e` (E in
-    /// tension and unstrained).
-    #[inline(always)]
-    pub fn secant(&self, e: f64) -> f64 {
-        if e <= 0.0 {
-            self.modulus
-        } else {
-            self.loading(e).0 / e
-        }
-    }
-
     /// Unloading factor φ for current compression `e` below the history maximum.
     #[inline(always)]
     pub fn unloading_factor(&self, e: f64, e_max: f64) -> f64 {
@@ -106,11 +95,13 @@ impl Foam {
         self.hysteresis + (1.0 - self.hysteresis) * r.powf(self.shape)
     }
 
-    /// Principal Kirchhoff stresses [Pa] and the largest loading tangent [Pa] for
+    /// Principal Kirchhoff stresses [Pa], the largest loading tangent [Pa] and the
+    /// loading curve's secant s(e)/e at the largest compression [Pa] (E where
+    /// none is compressed) for
     /// principal stretches `lambda`, given the history maximum compression `e_max`
     /// (updated in place when the foam loads past it).
     #[inline(always)]
-    pub fn kirchhoff(&self, lambda: [f64; 3], e_max: &mut f64) -> ([f64; 3], f64) {
+    pub fn kirchhoff(&self, lambda: [f64; 3], e_max: &mut f64) -> ([f64; 3], f64, f64) {
         let e_now = lambda.iter().map(|l| 1.0 - l).fold(f64::MIN, f64::max);
         let phi = self.unloading_factor(e_now, *e_max);
         if e_now > *e_max {
@@ -118,14 +109,18 @@ impl Foam {
         }
         let mut tau = [0.0; 3];
         let mut tangent: f64 = self.modulus;
+        let mut secant = self.modulus;
         for k in 0..3 {
             let e = 1.0 - lambda[k];
             let (s, t) = self.loading(e);
             // nominal compressive stress s → Kirchhoff τ = λ P = −λ s
             tau[k] = -lambda[k] * s * if e > 0.0 { phi } else { 1.0 };
             tangent = tangent.max(t);
+            if e == e_now && e > 0.0 {
+                secant = s / e;
+            }
         }
-        (tau, tangent)
+        (tau, tangent, secant)
     }
 
     /// Viscous Cauchy stress [Pa] for the rate of deformation `d` [1/s], the power

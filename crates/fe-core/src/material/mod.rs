@@ -53,10 +53,9 @@ impl Material {
                 PrincipalResponse { tau, energy_density: w, wave_modulus: ogden.wave_modulus(j, shear), secant_modulus: 0.0 }
             }
             Material::Foam(foam) => {
-                let (tau, tangent) = foam.kirchhoff(lambda, e_max);
+                let (tau, tangent, secant) = foam.kirchhoff(lambda, e_max);
                 let w = if energy { lambda.iter().map(|l| foam.stored_energy(1.0 - l, *e_max)).sum::<f64>() } else { 0.0 };
-                let e = lambda.iter().map(|l| 1.0 - l).fold(f64::MIN, f64::max);
-                PrincipalResponse { tau, energy_density: w, wave_modulus: tangent, secant_modulus: foam.secant(e) }
+                PrincipalResponse { tau, energy_density: w, wave_modulus: tangent, secant_modulus: secant }
             }
         }
     }

@@ -23,9 +23,11 @@ fn loading_curve_stiffens_and_energy_is_its_integral() {
 fn unloading_runs_below_loading_and_rejoins_at_the_maximum() {
     let f = felt();
     let mut e_max = 0.0;
-    let (load, _) = f.kirchhoff([0.6, 1.0, 1.0], &mut e_max);
+    let (load, _, secant) = f.kirchhoff([0.6, 1.0, 1.0], &mut e_max);
     assert!((e_max - 0.4).abs() < 1e-12);
-    let (unload, _) = f.kirchhoff([0.8, 1.0, 1.0], &mut e_max);
+    assert_eq!(secant, f.loading(0.4).0 / 0.4);
+    assert_eq!(f.kirchhoff([1.01, 1.0, 1.0], &mut 0.0).2, f.modulus);
+    let (unload, _, _) = f.kirchhoff([0.8, 1.0, 1.0], &mut e_max);
     let (s, _) = f.loading(0.2);
     assert!(unload[0] > -0.8 * s && unload[0] < 0.0);
     assert!(load[0] < 0.0);
@@ -129,7 +131,7 @@ fn no_hysteresis_means_elastic() {
     let mut f = felt();
     f.hysteresis = 1.0;
     let mut e_max = 0.5;
-    let (tau, _) = f.kirchhoff([0.8, 1.0, 1.0], &mut e_max);
+    let (tau, _, _) = f.kirchhoff([0.8, 1.0, 1.0], &mut e_max);
     let (s, _) = f.loading(0.2);
     assert!((tau[0] + 0.8 * s).abs() < 1e-9 * s);
 }
