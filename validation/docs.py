@@ -270,6 +270,7 @@ def stringbed_report_keys(res: dict) -> str:
 
 @renders("ball_surface_fields")
 def ball_surface_fields(res: dict) -> str:
+    from tennis.presets.ball import BALL_PRESETS
     from tennis.presets.meshes import MESH_PRESETS
     from tennis.spec.ball import RANGES as BALL_RANGES, BallSpec
     from tennis.spec.shot import RANGES, BallSurfaceShot
@@ -285,6 +286,7 @@ def ball_surface_fields(res: dict) -> str:
         ["`surface`, `friction`", f"a named surface, or its Coulomb friction, {RANGES['friction'].allowed}",
          code(shot.surface)],
         ["`mesh`", ", ".join(code(m) for m in MESH_PRESETS), code(ball.mesh)],
+        ["`ball.preset`", "the ball's parameter set: " + ", ".join(code(p) for p in BALL_PRESETS), code(ball.preset)],
         ["`ball.*`", "ball parameters, e.g. `ball.prony_scale` [-], `ball.felt_modulus` [Pa]", "the preset's"],
     ])
 

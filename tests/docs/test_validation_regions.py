@@ -50,5 +50,7 @@ def test_the_ball_field_table_follows_the_spec(monkeypatch):
 
     text = "<!-- validation: ball_surface_fields -->\n<!-- /validation -->\n"
     assert "| `speed` | inbound speed, [2, 80] m/s | 20 |" in docs.render_text(text, {})
+    assert "| `ball.preset` | the ball's parameter set: `prince-tour`, `prince-tour-itf` | `prince-tour` |" in (
+        docs.render_text(text, {}))
     monkeypatch.setitem(shot.RANGES, "speed", Range(2.0, 90.0, "m/s"))
     assert "| `speed` | inbound speed, [2, 90] m/s | 20 |" in docs.render_text(text, {})

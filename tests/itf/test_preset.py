@@ -48,3 +48,6 @@ def test_the_drop_test_runs_the_ball_it_is_given(monkeypatch):
     r = drop.drop_test(ball=BALL, temperature=20.0)
     assert seen[0].ball.preset == "prince-tour-itf" and seen[0].ball.temperature == 20.0
     assert r["rebound_height_m"] == pytest.approx((0.75 * r["impact_speed"]) ** 2 / (2 * drop.GRAVITY))
+    # ball fields override the test's own, as deformation_test's do
+    drop.drop_test(ball={**BALL, "mesh": "coarse", "temperature": 10.0}, temperature=20.0)
+    assert (seen[1].ball.mesh, seen[1].ball.temperature, seen[1].ball.preset) == ("coarse", 10.0, "prince-tour-itf")

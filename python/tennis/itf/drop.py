@@ -18,11 +18,14 @@ REBOUND_HEIGHT = (1.35, 1.47)  # m
 def drop_test(*, mesh: str = "default", variant: str = "pressurised-ball", temperature: float = 22.0,
               ball: dict | None = None, threads: int = 0, progress=None) -> dict:
     """The drop test of the ball; ball: further BallSpec fields (a preset, a calibration's trial
-    values); progress: the run's stages (tennis.progress)."""
+    values), which override mesh, variant and temperature as in ``deformation_test``;
+    progress: the run's stages (tennis.progress)."""
     v_in = math.sqrt(2 * GRAVITY * DROP_HEIGHT)
+    fields = {"mesh": mesh, "variant": variant, "temperature": temperature, **(ball or {})}
+    # the shot names the mesh, variant and temperature itself, the other ball fields under "ball"
+    own = {k: fields.pop(k) for k in ("mesh", "variant", "temperature")}
     # the rigid slab has the hard court's friction, as the calibration plate does
-    spec = spec_from_dict({"kind": "ball-surface", "speed": v_in, "mesh": mesh, "variant": variant,
-                           "temperature": temperature, "surface": "hard", "ball": dict(ball or {})})
+    spec = spec_from_dict({"kind": "ball-surface", "speed": v_in, **own, "surface": "hard", "ball": fields})
     r = run(spec, threads=threads, progress=progress)
     v_out = r.summary["normal_cor"] * v_in
     h = v_out ** 2 / (2 * GRAVITY)
