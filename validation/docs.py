@@ -118,7 +118,17 @@ def stringbed_runs(res: dict) -> str:
             f"{min(r['steps'] for r in rows)}-{max(r['steps'] for r in rows)} steps "
             f"(median {statistics.median(r['steps'] for r in rows):.0f}); the contact's net work is a median "
             f"{100 * statistics.median(work):.2f} % of the initial energy, at most {100 * max(work):.1f} %. "
-            + _rules_sentence(rows))
+            + _rules_sentence(rows) + " " + _felt_sentence(rows))
+
+
+def _felt_sentence(rows: list[dict]) -> str:
+    """In which of the runs the felt's self-contact pushed a node back (summary
+    ``felt_self_contacts``), and how often in all."""
+    acted = [r["felt_self_contacts"] for r in rows if r["felt_self_contacts"] > 0]
+    if not acted:
+        return "The felt's self-contact acted in no run."
+    return (f"The felt's self-contact pushed a node back in {len(acted)} of {len(rows)} runs, "
+            f"{sum(acted)} node-steps in all.")
 
 
 #: contact_rules entries -> how the page names them

@@ -63,7 +63,8 @@ LUBRICATION = {
 }
 KEYS = ("rebound_speed", "rebound_angle_deg", "rebound_spin", "rebound_sidespin", "normal_cor", "tangential_cor",
         "contact_time_ms", "ball_travel_mm", "bed_deflection_mm", "string_tension_rise_n", "string_tension_max_n", "peak_force_n",
-        "energy_error", "contact_work_ratio", "contact_rule_events", "contact_rules", "steps", "wall_time_s")
+        "energy_error", "contact_work_ratio", "contact_rule_events", "contact_rules", "felt_self_contacts", "steps",
+        "wall_time_s")
 
 
 def _run(mesh: str, **kw) -> dict:

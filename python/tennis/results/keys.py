@@ -76,6 +76,9 @@ SUMMARY_KEYS: dict[str, Key] = {
     "contact_rules.refused_open": Key("", "new string-point contacts not opened: deeper than half the string's radius, "
                                           "or inside the ball", RACKET_SHOTS),
     "contact_rules.past_depth": Key("", "string-point contacts dropped past the depth limit", RACKET_SHOTS),
+    "felt_self_contacts": Key("", "ball node evaluations (a node, a step) in which the felt's self-contact pushed a node "
+                                  "back out through a face it had come through (0: the felt never met itself)",
+                              RACKET_SHOTS),
     "inflated_diameter_mm": Key("mm", "outer diameter of the ball after inflation"),
     "inflated_gauge_pressure_kpa": Key("kPa", "gauge pressure of the gas after inflation", (SURFACE,)),
     "settled_tension_error": Key("-", "largest |T - T_target| / T_target over the settled strings", RACKET_SHOTS),

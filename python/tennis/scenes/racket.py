@@ -218,6 +218,7 @@ def summarise(spec: RacketShot, h: dict, impact: Assembly, ball: InflatedBall, *
         "broad_phase_builds": int(h["broad_phase_builds"]),
         "contact_rule_events": int(sum(h["ball_string_rules"].values())),
         "contact_rules": {k: int(v) for k, v in h["ball_string_rules"].items()},
+        "felt_self_contacts": int(h["ball_felt_contacts"]),
         "inbound": {"speed": spec.speed, "angle_deg": spec.angle, "tilt_deg": spec.tilt, "spin": spec.spin,
                     "at": list(spec.at), "mount": spec.mount, "tension_n": spec.stringbed.tension,
                     **({"cross_tension_n": spec.stringbed.family_tension("cross"), "string": spec.string,

@@ -70,14 +70,14 @@ pub struct RunOutput {
     /// The recorded states (`RunOptions::record_interval`; empty without it).
     #[cfg_attr(feature = "serde", serde(skip))]
     pub states: States,
-    /// Energy stored in the ball–string contacts that a rule dropped while pressed
-    /// [J] (`BallStringState::released`), over the run.
+    /// Energy of the ball–string contacts a rule dropped pressed [J] (`BallStringState::released`).
     pub ball_string_released: f64,
-    /// Penalty energy of the ball–string contacts that opened already pressed
-    /// [J] (`BallStringState::opened`), over the run.
+    /// Penalty energy of the ball–string contacts opened pressed [J] (`BallStringState::opened`).
     pub ball_string_opened: f64,
     /// How often the ball–string contact's rules decided a contact (`RuleEvents`).
     pub ball_string_rules: crate::contact::ball_string::RuleEvents,
+    /// The felt's self-contacts over the run, in node-steps (`BallStringState::felt_contacts`).
+    pub ball_felt_contacts: u64,
 }
 
 impl RunOutput {
@@ -218,8 +218,8 @@ struct Stepper<'m> {
     elapsed_prev: f64,
     /// Wall time [s] of each pass (`RunOutput::pass_seconds`).
     clock: [f64; 5],
-    /// The ball–string contact's `released` and `opened` at the start [J], and its `rules`.
-    ball_string_start: (f64, f64, crate::contact::ball_string::RuleEvents),
+    /// The ball–string contact's `released`, `opened` [J], `rules`, `felt_contacts` at the start.
+    ball_string_start: (f64, f64, crate::contact::ball_string::RuleEvents, u64),
 }
 
 impl<'m> Stepper<'m> {
@@ -268,7 +268,7 @@ impl<'m> Stepper<'m> {
             dt_prev: 0.0,
             elapsed_prev: 0.0,
             clock: [0.0; 5],
-            ball_string_start: state.ball_string.as_ref().map_or((0.0, 0.0, Default::default()), |s| (s.released, s.opened, s.rules)),
+            ball_string_start: state.ball_string.as_ref().map_or((0.0, 0.0, Default::default(), 0), |s| (s.released, s.opened, s.rules, s.felt_contacts)),
         })
     }
 
@@ -389,6 +389,7 @@ impl<'m> Stepper<'m> {
             ball_string_released: state.ball_string.as_ref().map_or(0.0, |s| s.released) - self.ball_string_start.0,
             ball_string_opened: state.ball_string.as_ref().map_or(0.0, |s| s.opened) - self.ball_string_start.1,
             ball_string_rules: state.ball_string.as_ref().map_or_else(Default::default, |s| s.rules.since(&self.ball_string_start.2)),
+            ball_felt_contacts: state.ball_string.as_ref().map_or(0, |s| s.felt_contacts) - self.ball_string_start.3,
         }
     }
 }

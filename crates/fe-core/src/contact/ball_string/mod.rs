@@ -5,7 +5,9 @@
 //!    radius), one contact per (ball node, string) at the closest segment;
 //! 2. [`face`]: points along the strings (the nodes and `points_per_element − 1`
 //!    points between them) against the ball's outer faces (each quad split into
-//!    four triangles about its centroid), one contact per point at the closest face.
+//!    four triangles about its centroid), one contact per point at the closest face;
+//! 3. [`felt`]: the ball's outer nodes against the outer faces they are not corners
+//!    of, where the felt folds over a string far enough to meet itself (frictionless).
 //!
 //! Both have a penalty normal force and Coulomb friction with tangential history
 //! (stick and slip, keyed by the contact so it survives from step to step). Each
@@ -28,6 +30,7 @@
 
 mod capsule;
 mod face;
+mod felt;
 
 use crate::contact::broad_phase::{aabb_of, Candidates, Verlet};
 use crate::contact::history::{ContactTotals, TangentialHistory};
@@ -215,6 +218,15 @@ pub struct BallStringState {
     pub opened: f64,
     /// The rules' decisions so far (`RuleEvents`).
     pub rules: RuleEvents,
+    /// Felt self-contact (pass 3): (ball node, face) candidates; the keys of the pairs
+    /// in front of their face or in contact at the last evaluation (ascending); the
+    /// nodes in contact then (ascending); the contacts so far, in node evaluations (a
+    /// node, a step) [-].
+    pub felt_candidates: Candidates,
+    pub felt_tracked: Vec<u64>,
+    pub felt_touching: Vec<u32>,
+    pub felt_contacts: u64,
+    felt_planes: Vec<felt::FacePlane>,
     /// Built with the candidates: the faces that `point_candidates` names (ascending),
     /// the slot in that list of each pair's face, and the bounds of each element's
     /// run of pairs; a step then shapes each face once, not once per pair.
@@ -241,6 +253,11 @@ impl BallStringState {
             released: 0.0,
             opened: 0.0,
             rules: RuleEvents::default(),
+            felt_candidates: Candidates::with_capacity(16 * bs.ball_nodes.len()),
+            felt_tracked: Vec::new(),
+            felt_touching: Vec::new(),
+            felt_contacts: 0,
+            felt_planes: Vec::new(),
             point_faces: Vec::new(),
             point_slots: Vec::new(),
             point_runs: Vec::new(),
@@ -276,6 +293,7 @@ pub(super) fn rebuild(cables: &Cables, bs: &BallStringContact, st: &mut BallStri
     let faces: Vec<_> = bs.surface.faces.iter().map(|q| aabb_of(&q.map(|i| x[i as usize]), half)).collect();
     st.node_candidates.search(&segments, &nodes, |_, _| true);
     st.point_candidates.search(&faces, &segments, |_, _| true);
+    st.felt_candidates.search(&faces, &nodes, |q, f| !felt::is_corner(bs, f as usize, bs.ball_nodes[q as usize]));
     st.verlet.built(x, watched(cables, bs));
     let pairs = &st.point_candidates.pairs;
     st.point_faces.clear();
@@ -312,5 +330,6 @@ pub fn ball_string_forces(
         rebuild(cables, bs, st, x);
     }
     let t = capsule::capsule_forces(cables, bs, st, x, dx, force, ContactTotals::default());
-    face::face_forces(cables, bs, st, x, dx, force, t)
+    let t = face::face_forces(cables, bs, st, x, dx, force, t);
+    felt::felt_forces(bs, st, x, force, t)
 }
