@@ -1,8 +1,8 @@
 """Does the ball's outer surface (the felt) fold through itself? The check behind the
-ball having no felt self-contact (docs/notes/2026-12-25-felt-self-contact.md): on the
-recorded states of a run, every edge of the outer surface against every triangle
-(each quad split into four about its centroid) of a quad that shares no node with it
-(a crossing: the surface passed through itself), each quad's four triangles against its
+felt's self-contact (docs/notes/2026-12-25-felt-self-contact.md): on the recorded states
+of a run, every side of the outer surface's quads against every triangle (each quad split
+into four about its centroid) of a quad that shares no node with it (a crossing: the
+surface passed through itself; the centroid-to-corner edges are not tested), each quad's four triangles against its
 mean normal (one facing against it: the face folded back over itself), and each outer node's closest
 approach to a triangle of a quad it is not a corner of (how near a fold came to
 touching). Both are exact tests on the pairs whose boxes overlap.
@@ -55,8 +55,9 @@ def _overlap(lo1, hi1, lo2, hi2, margin: float = 0.0) -> tuple[np.ndarray, np.nd
 
 
 def crossings(x: np.ndarray, quads: np.ndarray) -> int:
-    """Edges of the surface ``quads`` that pass through a triangle of a quad sharing no node
-    with them, at positions ``x`` [m] (Moller-Trumbore on the pairs whose boxes overlap)."""
+    """Sides of the surface ``quads`` that pass through a triangle of a quad sharing no node
+    with them, each counted once, at positions ``x`` [m] (Moller-Trumbore on the pairs whose
+    boxes overlap)."""
     edges = np.unique(np.sort(np.concatenate([quads[:, [k, (k + 1) % 4]] for k in range(4)]), axis=1), axis=0)
     a, b, c, tq = _triangles(x, quads)
     p, q = x[edges[:, 0]], x[edges[:, 1]]
@@ -74,7 +75,8 @@ def crossings(x: np.ndarray, quads: np.ndarray) -> int:
     r = np.cross(s, e1)
     v = f * np.einsum("ij,ij->i", d, r)
     t = f * np.einsum("ij,ij->i", e2, r)
-    return int(np.count_nonzero(ok & (u >= 0) & (v >= 0) & (u + v <= 1) & (t > 0) & (t < 1)))
+    hit = ok & (u >= 0) & (v >= 0) & (u + v <= 1) & (t > 0) & (t < 1)
+    return int(len(np.unique(i[hit])))
 
 
 def turned_over(x: np.ndarray, quads: np.ndarray) -> int:

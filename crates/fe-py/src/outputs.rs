@@ -72,7 +72,7 @@ const ENERGY: [(&str, fn(&Energy) -> f64); 15] = [
 
 /// The dict `Model.run` returns: the run's figures (steps, snapshot_time, energy_error,
 /// hourglass_ratio, broad_phase_builds, broad_phase_regrowths, ball_string_released,
-/// ball_string_opened, ball_string_rules: a dict of counts), histories as numpy
+/// ball_string_opened, ball_string_rules: a dict of counts, ball_felt_contacts), histories as numpy
 /// arrays, one row per output time, the final state.
 pub(crate) fn run_dict<'py>(py: Python<'py>, model: &Model, state: &State, out: &RunOutput, wall: f64, threads: usize) -> PyResult<Bound<'py, PyDict>> {
     let h = &out.history;

@@ -384,7 +384,7 @@ impl<'m> Stepper<'m> {
             string_tension_peak_change: r.string_tension_peak_change,
             broad_phase_builds: state.string_contact.as_ref().map_or(0, |s| s.verlet.builds) + state.ball_string.as_ref().map_or(0, |s| s.verlet.builds),
             broad_phase_regrowths: state.string_contact.as_ref().map_or(0, |s| s.candidates.regrowths)
-                + state.ball_string.as_ref().map_or(0, |s| s.node_candidates.regrowths + s.point_candidates.regrowths),
+                + state.ball_string.as_ref().map_or(0, |s| s.node_candidates.regrowths + s.point_candidates.regrowths + s.felt_candidates.regrowths),
             states: self.states,
             ball_string_released: state.ball_string.as_ref().map_or(0.0, |s| s.released) - self.ball_string_start.0,
             ball_string_opened: state.ball_string.as_ref().map_or(0.0, |s| s.opened) - self.ball_string_start.1,

@@ -1,5 +1,6 @@
 //! Contact between the ball's outer surface and the strings, in two passes so
-//! that no string slips between the ball's nodes:
+//! that no string slips between the ball's nodes, and a third for the felt folded
+//! over them:
 //!
 //! 1. [`capsule`]: ball surface nodes against string capsules (segment ± string
 //!    radius), one contact per (ball node, string) at the closest segment;
@@ -9,7 +10,7 @@
 //! 3. [`felt`]: the ball's outer nodes against the outer faces they are not corners
 //!    of, where the felt folds over a string far enough to meet itself (frictionless).
 //!
-//! Both have a penalty normal force and Coulomb friction with tangential history
+//! The first two have a penalty normal force and Coulomb friction with tangential history
 //! (stick and slip, keyed by the contact so it survives from step to step). Each
 //! pass's stiffness is a property of what it samples, so neither the ball's mesh,
 //! the strings' nor the step changes the contact's compliance (a stiffness from the
@@ -20,11 +21,12 @@
 //!   felt's thin compliant layer, whatever it touches), so the pressure on the ball
 //!   for a given penetration does not follow the node density;
 //! - pass 2 samples the strings: a point takes k = κ·ℓₑ/points, κ per unit length of
-//!   string [N/m²] (`ball_string.stiffness`), ℓₑ its element's rest length.
+//!   string [N/m²] (`ball_string.stiffness`), ℓₑ its element's rest length;
+//! - pass 3 takes pass 1's node springs.
 //!
 //! The step near the strings stays within the penalty's own,
 //! [`BallStringContact::penalty_step`]. This module holds the
-//! inputs, the candidate lists (one broad phase for both passes) and the forces'
+//! inputs, the candidate lists (one broad phase for the three passes) and the forces'
 //! entry point; docs/notes/2026-12-19-ball-string-contact.md and
 //! 2026-12-25-string-contact-penalties.md have the measurements behind these choices.
 
@@ -82,7 +84,7 @@ pub struct BallStringContact {
     pub string_length: Vec<f64>,
     /// Candidate-list skin [m].
     pub skin: f64,
-    /// Deepest penetration still treated as contact in pass 2 [m].
+    /// Deepest penetration still treated as contact in passes 2 and 3 [m].
     pub depth_limit: f64,
     /// Depth [m] past which a contact that ends was dropped, not opened: a quarter
     /// of the thickest string's radius, more than a step's approach.
@@ -218,13 +220,13 @@ pub struct BallStringState {
     pub opened: f64,
     /// The rules' decisions so far (`RuleEvents`).
     pub rules: RuleEvents,
-    /// Felt self-contact (pass 3): (ball node, face) candidates; the keys of the pairs
-    /// in front of their face or in contact at the last evaluation (ascending); the
-    /// nodes in contact then (ascending); the contacts so far, in node evaluations (a
-    /// node, a step) [-].
+    /// Felt self-contact (pass 3): (ball node, face) candidates; the keys (node,
+    /// 4·face + triangle) in front of their triangle and (node, face) of the pushes, at
+    /// the last evaluation (ascending); the pushes so far, in node evaluations (a node,
+    /// a step) [-].
     pub felt_candidates: Candidates,
-    pub felt_tracked: Vec<u64>,
-    pub felt_touching: Vec<u32>,
+    pub felt_front: Vec<u64>,
+    pub felt_pressed: Vec<u64>,
     pub felt_contacts: u64,
     felt_planes: Vec<felt::FacePlane>,
     /// Built with the candidates: the faces that `point_candidates` names (ascending),
@@ -254,8 +256,8 @@ impl BallStringState {
             opened: 0.0,
             rules: RuleEvents::default(),
             felt_candidates: Candidates::with_capacity(16 * bs.ball_nodes.len()),
-            felt_tracked: Vec::new(),
-            felt_touching: Vec::new(),
+            felt_front: Vec::new(),
+            felt_pressed: Vec::new(),
             felt_contacts: 0,
             felt_planes: Vec::new(),
             point_faces: Vec::new(),
@@ -273,7 +275,7 @@ impl BallStringState {
     /// Whether any ball node or string point is within the candidate skin of the
     /// other side: contact is closed or can close within a few steps.
     pub fn near(&self) -> bool {
-        !self.node_candidates.pairs.is_empty() || !self.point_candidates.pairs.is_empty()
+        !self.node_candidates.pairs.is_empty() || !self.point_candidates.pairs.is_empty() || !self.felt_pressed.is_empty()
     }
 }
 
