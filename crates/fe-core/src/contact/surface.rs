@@ -53,10 +53,18 @@ pub fn closest_on_face(p: Vec3, q: [Vec3; 4], c: Vec3) -> Closest {
         return Closest { distance: f64::INFINITY, normal: Vec3::z(), weights: [0.25; 4], triangle: 0, triangle_weights: [1.0, 0.0, 0.0] };
     };
     let w = weights[k];
-    let mut face_weights = [0.25 * w[0]; 4];
-    face_weights[k] += w[1];
-    face_weights[(k + 1) % 4] += w[2];
-    Closest { distance, normal: triangle_normal(q, c, k).normalize(), weights: face_weights, triangle: k, triangle_weights: w }
+    Closest { distance, normal: triangle_normal(q, c, k).normalize(), weights: face_weights(k, w), triangle: k, triangle_weights: w }
+}
+
+/// The weights of a face's four nodes [-] at the point of its triangle k (centroid,
+/// node k, node k+1) with barycentric weights `w` there: the centroid's share spread
+/// evenly over the four.
+#[inline]
+pub fn face_weights(k: usize, w: [f64; 3]) -> [f64; 4] {
+    let mut weights = [0.25 * w[0]; 4];
+    weights[k] += w[1];
+    weights[(k + 1) % 4] += w[2];
+    weights
 }
 
 /// Distance [m] from `p` to each of the four triangles of a quad face (nodes `q`,
@@ -64,10 +72,7 @@ pub fn closest_on_face(p: Vec3, q: [Vec3; 4], c: Vec3) -> Closest {
 pub fn face_triangles(p: Vec3, q: [Vec3; 4], c: Vec3) -> [(f64, [f64; 4]); 4] {
     std::array::from_fn(|k| {
         let w = point_triangle(p, c, q[k], q[(k + 1) % 4]);
-        let mut weights = [0.25 * w[0]; 4];
-        weights[k] += w[1];
-        weights[(k + 1) % 4] += w[2];
-        ((p - (c * w[0] + q[k] * w[1] + q[(k + 1) % 4] * w[2])).norm(), weights)
+        ((p - (c * w[0] + q[k] * w[1] + q[(k + 1) % 4] * w[2])).norm(), face_weights(k, w))
     })
 }
 

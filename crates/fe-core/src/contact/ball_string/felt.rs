@@ -17,6 +17,7 @@
 
 use super::{BallStringContact, BallStringState};
 use crate::contact::history::{key, ContactTotals};
+use crate::contact::surface::face_weights;
 use crate::Vec3;
 
 /// A face's plane for the pair's first test: centroid [m], unit normal of its
@@ -63,11 +64,8 @@ fn projections(p: Vec3, q: &[Vec3; 4], c: Vec3) -> impl Iterator<Item = (usize, 
         if !(wa > 0.0 && wb > 0.0 && wa + wb < 1.0) {
             return None;
         }
-        let mut w = [0.25 * (1.0 - wa - wb); 4];
-        w[k] += wa;
-        w[(k + 1) % 4] += wb;
         let unit = n / area2.sqrt();
-        Some((k, d.dot(&unit), unit, w))
+        Some((k, d.dot(&unit), unit, face_weights(k, [1.0 - wa - wb, wa, wb])))
     })
 }
 
@@ -77,7 +75,7 @@ fn projections(p: Vec3, q: &[Vec3; 4], c: Vec3) -> impl Iterator<Item = (usize, 
 pub(super) fn felt_forces(bs: &BallStringContact, st: &mut BallStringState, x: &[Vec3], force: &mut [Vec3], mut t: ContactTotals) -> ContactTotals {
     let mut planes = std::mem::take(&mut st.felt_planes);
     planes.clear();
-    planes.extend(bs.surface.faces.iter().map(|q| face_plane(q.map(|i| x[i as usize]))));
+    planes.extend(st.felt_faces.iter().map(|&f| face_plane(bs.surface.faces[f as usize].map(|i| x[i as usize]))));
     // the (node, triangle) pairs in front now and the (node, face) pairs pushed now: the
     // next evaluation's history
     let mut in_front = Vec::with_capacity(st.felt_front.len());
@@ -91,8 +89,8 @@ pub(super) fn felt_forces(bs: &BallStringContact, st: &mut BallStringState, x: &
         let i = node as usize;
         // (gap, face, triangle normal, weights of the face's nodes) of the shallowest contact
         let mut best: Option<(f64, u32, Vec3, [f64; 4])> = None;
-        for &[_, f] in &pairs[start..end] {
-            let pl = &planes[f as usize];
+        for (&[_, f], &slot) in pairs[start..end].iter().zip(&st.felt_slots[start..end]) {
+            let pl = &planes[slot as usize];
             let d = x[i] - pl.centre;
             let height = d.dot(&pl.normal);
             // each triangle lies within the warp of the face's plane and its reach of the

@@ -228,6 +228,10 @@ pub struct BallStringState {
     pub felt_front: Vec<u64>,
     pub felt_pressed: Vec<u64>,
     pub felt_contacts: u64,
+    /// Built with the candidates, as `point_faces` and `point_slots` are: the faces
+    /// `felt_candidates` names and each pair's slot among them.
+    pub felt_faces: Vec<u32>,
+    pub felt_slots: Vec<u32>,
     felt_planes: Vec<felt::FacePlane>,
     /// Built with the candidates: the faces that `point_candidates` names (ascending),
     /// the slot in that list of each pair's face, and the bounds of each element's
@@ -259,6 +263,8 @@ impl BallStringState {
             felt_front: Vec::new(),
             felt_pressed: Vec::new(),
             felt_contacts: 0,
+            felt_faces: Vec::new(),
+            felt_slots: Vec::new(),
             felt_planes: Vec::new(),
             point_faces: Vec::new(),
             point_slots: Vec::new(),
@@ -297,17 +303,10 @@ pub(super) fn rebuild(cables: &Cables, bs: &BallStringContact, st: &mut BallStri
     st.point_candidates.search(&faces, &segments, |_, _| true);
     st.felt_candidates.search(&faces, &nodes, |q, f| !felt::is_corner(bs, f as usize, bs.ball_nodes[q as usize]));
     st.verlet.built(x, watched(cables, bs));
-    let pairs = &st.point_candidates.pairs;
-    st.point_faces.clear();
-    st.point_faces.extend(pairs.iter().map(|p| p[1]));
-    st.point_faces.sort_unstable();
-    st.point_faces.dedup();
     let mut slot = vec![u32::MAX; bs.surface.faces.len()];
-    for (k, &f) in st.point_faces.iter().enumerate() {
-        slot[f as usize] = k as u32;
-    }
-    st.point_slots.clear();
-    st.point_slots.extend(pairs.iter().map(|p| slot[p[1] as usize]));
+    named_faces(&st.point_candidates.pairs, &mut slot, &mut st.point_faces, &mut st.point_slots);
+    named_faces(&st.felt_candidates.pairs, &mut slot, &mut st.felt_faces, &mut st.felt_slots);
+    let pairs = &st.point_candidates.pairs;
     st.point_runs.clear();
     let mut start = 0;
     while start < pairs.len() {
@@ -316,6 +315,23 @@ pub(super) fn rebuild(cables: &Cables, bs: &BallStringContact, st: &mut BallStri
         st.point_runs.push((start as u32, end as u32));
         start = end;
     }
+}
+
+/// The faces that the (query, face) `pairs` name, ascending, into `faces`, and each
+/// pair's slot in that list into `slots`; `slot` is scratch, one per face of the ball,
+/// left as it was found (all `u32::MAX`). A step then shapes each face once, not once
+/// per pair.
+fn named_faces(pairs: &[[u32; 2]], slot: &mut [u32], faces: &mut Vec<u32>, slots: &mut Vec<u32>) {
+    faces.clear();
+    faces.extend(pairs.iter().map(|p| p[1]));
+    faces.sort_unstable();
+    faces.dedup();
+    for (k, &f) in faces.iter().enumerate() {
+        slot[f as usize] = k as u32;
+    }
+    slots.clear();
+    slots.extend(pairs.iter().map(|p| slot[p[1] as usize]));
+    faces.iter().for_each(|&f| slot[f as usize] = u32::MAX);
 }
 
 /// Ball–string contact forces [N] into `force` at positions `x` [m], with the

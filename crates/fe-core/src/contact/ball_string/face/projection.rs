@@ -6,7 +6,7 @@
 //! the results are theirs to the bit (`tests::projections_match_the_surface_functions_bit_for_bit`).
 
 use crate::contact::closest::point_triangle;
-use crate::contact::surface::Closest;
+use crate::contact::surface::{face_weights, Closest};
 use crate::Vec3;
 
 /// The closest point of a point to triangle k (centroid, node k, node k+1) of a
@@ -27,9 +27,7 @@ pub(super) fn project(p: Vec3, q: [Vec3; 4], c: Vec3) -> [Projection; 4] {
     std::array::from_fn(|k| {
         let w = point_triangle(p, c, q[k], q[(k + 1) % 4]);
         let squared = (p - (c * w[0] + q[k] * w[1] + q[(k + 1) % 4] * w[2])).norm_squared();
-        let mut weights = [0.25 * w[0]; 4];
-        weights[k] += w[1];
-        weights[(k + 1) % 4] += w[2];
+        let weights = face_weights(k, w);
         // `norm()` is `norm_squared().sqrt()`
         Projection { squared, distance: squared.sqrt(), weights, triangle_weights: w }
     })
